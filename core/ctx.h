@@ -1,0 +1,34 @@
+/* Context internals shared across the kernel.  Private. */
+#ifndef BREACH_CORE_CTX_H
+#define BREACH_CORE_CTX_H
+
+#include <breach/plugin.h>
+
+/* Plugin search directories, in search order. */
+size_t breach_ctx_plugin_path_count(const breach_ctx *ctx);
+const char *breach_ctx_plugin_path(const breach_ctx *ctx, size_t i);
+
+/* The context's SUNDIALS context (SUNContext), created on first use;
+ * NULL on failure (error recorded). */
+void *breach_ctx_sunctx(breach_ctx *ctx);
+
+/* Threads set with breach_ctx_set_threads (0: OpenMP default). */
+int breach_ctx_threads(const breach_ctx *ctx);
+
+/* A reusable scratch buffer of at least `bytes`, owned by the context and
+ * valid until the next call with the same slot (0..7).  NULL on OOM. */
+void *breach_ctx_scratch(breach_ctx *ctx, int slot, size_t bytes);
+
+/* Every timer, for the end-of-run report. */
+size_t breach_ctx_timer_count(const breach_ctx *ctx);
+breach_timer *breach_ctx_timer_at(breach_ctx *ctx, size_t i);
+const char *breach_timer_name(const breach_timer *t);
+double breach_timer_total(const breach_timer *t); /* [s] */
+long breach_timer_calls(const breach_timer *t);
+
+/* Allocation helpers that record BREACH_ERR_NOMEM in ctx. */
+void *breach_calloc(breach_ctx *ctx, size_t n, size_t size);
+void *breach_realloc(breach_ctx *ctx, void *p, size_t n, size_t size);
+char *breach_strdup(breach_ctx *ctx, const char *s);
+
+#endif

@@ -1,0 +1,62 @@
+/* Scene files (YAML with locations), parameter schemas and units.
+ * Private to the kernel. */
+#ifndef BREACH_CORE_SCENE_H
+#define BREACH_CORE_SCENE_H
+
+#include <breach/plugin.h>
+
+typedef struct breach_scene breach_scene;
+
+/* Parse a YAML scene file.  Errors name file:line:column. */
+int breach_scene_load(breach_ctx *ctx, const char *path, breach_scene **scene);
+/* Parse YAML text; `name` is used in locations (tests, fuzzing). */
+int breach_scene_parse(breach_ctx *ctx, const char *name, const char *text,
+                       size_t len, breach_scene **scene);
+const breach_snode *breach_scene_root(const breach_scene *scene);
+/* Directory of the scene file (for relative paths), "." for parsed text. */
+const char *breach_scene_dir(const breach_scene *scene);
+void breach_scene_destroy(breach_scene **scene);
+
+/* Every key of `map` must be one of `keys` (NULL-terminated); otherwise
+ * "file:line:col: unknown key 'dt_mx' in time (did you mean 'dt_max'?)".
+ * `section` names the map in the message. */
+int breach_snode_check_keys(breach_ctx *ctx, const breach_snode *map,
+                            const char *const *keys, const char *section);
+/* Report the first map entry of the whole tree that no one asked for with
+ * breach_snode_get (a key the kernel and the plugins do not know). */
+int breach_scene_check_unused(breach_ctx *ctx, const breach_scene *scene);
+
+/* The candidate nearest to `word` by edit distance, or NULL when none is
+ * close enough to be a plausible typo. */
+const char *breach_suggest(const char *word, const char *const *candidates,
+                           size_t n);
+
+/* Factor f such that a value in unit `from` times f is in unit `to`
+ * ("mm" -> "m": 1e-3).  Units are products of SI symbols with prefixes and
+ * integer powers ("kg/m^3", "Pa s", "m/s^2", "l/s", "deg", "1").
+ * BREACH_ERR_INPUT when the dimensions differ. */
+int breach_unit_factor(breach_ctx *ctx, const char *from, const char *to,
+                       double *factor);
+
+/* Creates the plugin instance of a PLUGIN parameter. */
+typedef int (*breach_instance_maker)(void *user, enum breach_kind kind,
+                                     const breach_snode *node,
+                                     struct breach_instance **inst);
+
+/* Validate `map` (may be NULL: all defaults) against `schema`, fill
+ * defaults, convert units and angles.  `owner` names the plugin instance in
+ * messages.  Unknown keys are errors with a suggestion.  PLUGIN parameters
+ * are created through `maker`. */
+int breach_params_create(breach_ctx *ctx, const struct breach_param *schema,
+                         const breach_snode *map, const char *owner,
+                         breach_instance_maker maker, void *maker_user,
+                         breach_params **params);
+/* Destroys the instances of PLUGIN parameters too, through `unmake`. */
+void breach_params_destroy(breach_params **params,
+                           void (*unmake)(struct breach_instance **inst));
+
+/* Markdown table describing a schema (for docs/scene-reference.md and
+ * `breach plugins --describe`). */
+void breach_schema_write_markdown(FILE *f, const struct breach_param *schema);
+
+#endif

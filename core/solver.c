@@ -1,0 +1,3 @@
+/* placeholder: filled in as the kernel is written */
+#include <breach/plugin.h>
+typedef int breach_placeholder_solver_;

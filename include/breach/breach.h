@@ -1,0 +1,192 @@
+/* breach — simulation kernel for the overtopping and failure of rockfill dams.
+ *
+ * User API: for programs that drive the kernel (the `breach` command, tests,
+ * custom coupled runs).  Plugin authors include <breach/plugin.h>, which
+ * includes this file.
+ *
+ * Conventions
+ * - Every function that can fail returns an int status from the list below:
+ *   0 is success, positive codes are recoverable (a time step may be retried
+ *   smaller), negative codes are fatal.  The context keeps the last error's
+ *   message, which always names where the problem is (scene file:line:column,
+ *   mesh entity, plugin name).
+ * - Objects are created with breach_<object>_create/open/load and freed with
+ *   breach_<object>_destroy(&p), which sets the pointer to NULL.
+ * - Units are SI throughout; angles cross the API in radians and are written
+ *   in scenes in degrees under keys ending in `_deg`.
+ */
+#ifndef BREACH_BREACH_H
+#define BREACH_BREACH_H
+
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(BREACH_BUILDING_LIBRARY)
+#define BREACH_EXPORT __attribute__((visibility("default")))
+#else
+#define BREACH_EXPORT
+#endif
+
+#define BREACH_PRINTF(fmt, args) __attribute__((format(printf, fmt, args)))
+
+/* The plugin ABI.  A major change breaks existing plugins and makes the
+ * kernel refuse them; a minor change only appends. */
+#define BREACH_ABI_MAJOR 1u
+#define BREACH_ABI_MINOR 0u
+#define BREACH_ABI ((BREACH_ABI_MAJOR << 16) | BREACH_ABI_MINOR)
+
+/* Status codes: X(name, value, description). */
+#define BREACH_STATUS_LIST(X)                                                 \
+  X(BREACH_OK, 0, "success")                                                  \
+  X(BREACH_RETRY, 1, "step rejected; retry with a smaller time step")         \
+  X(BREACH_ERR_NOMEM, -1, "out of memory")                                    \
+  X(BREACH_ERR_ARG, -2, "invalid argument")                                   \
+  X(BREACH_ERR_INPUT, -3, "invalid input")                                    \
+  X(BREACH_ERR_IO, -4, "input/output error")                                  \
+  X(BREACH_ERR_PLUGIN, -5, "plugin error")                                    \
+  X(BREACH_ERR_ABI, -6, "incompatible plugin")                                \
+  X(BREACH_ERR_SOLVER, -7, "solver failure")                                  \
+  X(BREACH_ERR_NONFINITE, -8, "non-finite value")                             \
+  X(BREACH_ERR_INTERRUPTED, -9, "interrupted")                                \
+  X(BREACH_ERR_EXTERNAL, -10, "external library error")                       \
+  X(BREACH_ERR_INTERNAL, -11, "internal error")
+
+enum breach_status {
+#define BREACH_X_ENUM(name, value, text) name = value,
+  BREACH_STATUS_LIST(BREACH_X_ENUM)
+#undef BREACH_X_ENUM
+};
+
+/* Short description of a status code ("out of memory"). */
+BREACH_EXPORT const char *breach_status_text(int status);
+/* The symbolic name of a status code ("BREACH_ERR_NOMEM"). */
+BREACH_EXPORT const char *breach_status_name(int status);
+
+/* Library version, e.g. "0.1.0". */
+BREACH_EXPORT const char *breach_version(void);
+
+/* ------------------------------------------------------------------------ */
+/* Context: logger, error state, plugin registry, scratch memory.            */
+
+typedef struct breach_ctx breach_ctx;
+
+enum breach_log_level {
+  BREACH_LOG_ERROR = 0,
+  BREACH_LOG_WARN = 1,
+  BREACH_LOG_INFO = 2,
+  BREACH_LOG_DEBUG = 3,
+  BREACH_LOG_TRACE = 4,
+};
+
+/* A log sink: receives every message that passes the level filter. */
+typedef void (*breach_log_fn)(void *user, enum breach_log_level level,
+                              const char *topic, const char *message);
+
+BREACH_EXPORT int breach_ctx_create(breach_ctx **ctx);
+BREACH_EXPORT void breach_ctx_destroy(breach_ctx **ctx);
+
+/* Default level for every topic (default INFO). */
+BREACH_EXPORT void breach_ctx_set_log_level(breach_ctx *ctx,
+                                            enum breach_log_level level);
+/* Parse "level" or "topic=level[,topic=level...]" (e.g. "info,fluid=debug").
+ * Returns BREACH_ERR_ARG with a message for an unknown level name. */
+BREACH_EXPORT int breach_ctx_set_log_spec(breach_ctx *ctx, const char *spec);
+/* Replace the sink (default: "[level] topic: message" lines on stderr).
+ * fn NULL restores the default. */
+BREACH_EXPORT void breach_ctx_set_log_sink(breach_ctx *ctx, breach_log_fn fn,
+                                           void *user);
+BREACH_EXPORT bool breach_log_enabled(const breach_ctx *ctx,
+                                      enum breach_log_level level,
+                                      const char *topic);
+BREACH_EXPORT void breach_log(breach_ctx *ctx, enum breach_log_level level,
+                              const char *topic, const char *fmt, ...)
+    BREACH_PRINTF(4, 5);
+BREACH_EXPORT void breach_vlog(breach_ctx *ctx, enum breach_log_level level,
+                               const char *topic, const char *fmt, va_list ap);
+
+/* Record an error: returns `code` so that it can be returned directly.
+ * The message should say where (file:line:col, entity, plugin) and what. */
+BREACH_EXPORT int breach_error_set(breach_ctx *ctx, int code, const char *file,
+                                   int line, const char *func, const char *fmt,
+                                   ...) BREACH_PRINTF(6, 7);
+/* The last error's message ("" when none) and code (0 when none). */
+BREACH_EXPORT const char *breach_error_message(const breach_ctx *ctx);
+BREACH_EXPORT int breach_error_code(const breach_ctx *ctx);
+/* Where in the source the last error was raised ("core/mesh.c:120 (fn)"). */
+BREACH_EXPORT const char *breach_error_origin(const breach_ctx *ctx);
+BREACH_EXPORT void breach_error_clear(breach_ctx *ctx);
+
+#define BREACH_ERROR(ctx, code, ...)                                          \
+  breach_error_set((ctx), (code), __FILE__, __LINE__, __func__, __VA_ARGS__)
+/* Return an error from the current function unless cond holds. */
+#define BREACH_CHECK(cond, ctx, code, ...)                                    \
+  do {                                                                        \
+    if (!(cond)) return BREACH_ERROR((ctx), (code), __VA_ARGS__);             \
+  } while (0)
+/* Propagate any non-zero status (recoverable or fatal). */
+#define BREACH_CALL(expr)                                                     \
+  do {                                                                        \
+    int breach_call_rc_ = (expr);                                             \
+    if (breach_call_rc_ != 0) return breach_call_rc_;                         \
+  } while (0)
+
+/* Plugin search path.  Directories are searched in the order added; the
+ * environment variable BREACH_PLUGIN_PATH (colon separated) is added by
+ * breach_ctx_add_default_plugin_paths together with the build tree (when
+ * running uninstalled) and the install directory. */
+BREACH_EXPORT int breach_ctx_add_plugin_path(breach_ctx *ctx, const char *dir);
+BREACH_EXPORT int breach_ctx_add_default_plugin_paths(breach_ctx *ctx);
+
+/* Number of OpenMP threads kernel loops may use (0 = the OpenMP default). */
+BREACH_EXPORT void breach_ctx_set_threads(breach_ctx *ctx, int threads);
+
+/* ------------------------------------------------------------------------ */
+/* Runs: a scene, its mesh, fields, modules and scheduler.                   */
+
+typedef struct breach_run breach_run;
+
+enum breach_progress {
+  BREACH_PROGRESS_AUTO = 0, /* a live line on a terminal, log lines otherwise */
+  BREACH_PROGRESS_LINE = 1,
+  BREACH_PROGRESS_LOG = 2,
+  BREACH_PROGRESS_NONE = 3,
+};
+
+struct breach_run_options {
+  uint32_t version;          /* BREACH_RUN_OPTIONS_VERSION */
+  const char *output_dir;    /* overrides the scene's output.dir; NULL: keep */
+  const char *restart;       /* checkpoint file to continue from, or NULL */
+  enum breach_progress progress;
+  bool check_only;           /* validate scene, mesh and plugins, then stop */
+  bool overwrite;            /* allow writing into an existing output dir */
+};
+#define BREACH_RUN_OPTIONS_VERSION 1u
+
+/* Read and validate the scene, load its plugins and mesh, create the
+ * modules.  On failure *run is NULL and the context holds the error. */
+BREACH_EXPORT int breach_run_open(breach_ctx *ctx, const char *scene_path,
+                                  const struct breach_run_options *options,
+                                  breach_run **run);
+/* Advance to the end time.  Returns BREACH_ERR_INTERRUPTED (after writing a
+ * checkpoint) when breach_run_interrupt was called. */
+BREACH_EXPORT int breach_run_execute(breach_run *run);
+/* Ask a running breach_run_execute to stop at the end of the current step.
+ * Async-signal-safe. */
+BREACH_EXPORT void breach_run_interrupt(breach_run *run);
+BREACH_EXPORT void breach_run_destroy(breach_run **run);
+
+/* Simulated time and accepted step count. */
+BREACH_EXPORT double breach_run_time(const breach_run *run);
+BREACH_EXPORT long breach_run_steps(const breach_run *run);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* BREACH_BREACH_H */

@@ -1,0 +1,511 @@
+/* breach plugin API: what a plugin sees of the kernel and what it exports.
+ *
+ * A plugin is a shared object exporting exactly one function,
+ *
+ *     BREACH_PLUGIN_DEFINE(descriptor)
+ *
+ * which returns a pointer to a `static const struct breach_plugin`.  The
+ * descriptor names the plugin, its kind, its parameter schema and its
+ * kind-specific method table.  Every method table starts with a
+ * `uint32_t version`; fields are only ever appended (a minor ABI bump), so a
+ * plugin built against an older minor keeps loading.  The kernel refuses a
+ * plugin whose ABI major differs from its own.
+ *
+ * The kernel allocates, the plugin fills: a plugin states `state_size`, the
+ * kernel hands it zeroed memory of that size plus the services it may use
+ * (context, mesh, fields, parameters).  Plugins keep no globals.
+ *
+ * Calls that run per node or per element are batched over arrays.
+ * Every method returns an int status (see breach.h): positive recoverable,
+ * negative fatal.  Report errors with BREACH_ERROR(ctx, code, "...") naming
+ * the plugin and the entity.
+ */
+#ifndef BREACH_PLUGIN_H
+#define BREACH_PLUGIN_H
+
+#include <breach/breach.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Index type for nodes, elements, particles and sparse matrix entries. */
+typedef int32_t breach_idx;
+
+/* ------------------------------------------------------------------------ */
+/* Mesh (read-only for plugins).                                             */
+
+struct breach_mesh_bins; /* point-location grid, private to the kernel */
+
+/* A named physical group: a region (dim == mesh dim) or a boundary
+ * (dim == mesh dim - 1). */
+struct breach_mesh_group {
+  int tag;
+  int dim;
+  char *name;
+};
+
+struct breach_mesh {
+  uint32_t version;        /* BREACH_MESH_VERSION */
+  int dim;                 /* 2: triangles, 3: tetrahedra */
+  breach_idx n_nodes;
+  breach_idx n_elems;
+  double *x;               /* [m] coordinates, n_nodes * dim, interleaved */
+  breach_idx *elem;        /* n_elems * (dim + 1) node ids, positive volume */
+  int *elem_region;        /* region tag per element (0: none) */
+
+  /* Tagged boundary faces as read or generated: segments in 2D,
+   * triangles in 3D. */
+  breach_idx n_faces;
+  breach_idx *face;        /* n_faces * dim */
+  int *face_tag;
+  int n_groups;
+  struct breach_mesh_group *groups;
+
+  /* Derived topology, filled by the kernel before any module is created. */
+  breach_idx *n2e_ptr;     /* node -> elements, CSR, n_nodes + 1 */
+  breach_idx *n2e;
+  breach_idx *n2n_ptr;     /* node -> nodes incl. itself, sorted, CSR */
+  breach_idx *n2n;
+  breach_idx *e2e;         /* n_elems * (dim + 1): neighbour across the face
+                              opposite local vertex k, -1 on the boundary */
+  breach_idx n_bfaces;     /* every boundary face */
+  breach_idx *bface;       /* n_bfaces * dim, ordered: normal points out */
+  breach_idx *bface_elem;  /* owning element */
+  int *bface_tag;          /* boundary tag, 0 when untagged */
+  double *bface_normal;    /* unit outward normal, n_bfaces * dim */
+  double *bface_area;      /* [m^(dim-1)] */
+  double *node_normal;     /* unit, area-weighted outward normal; 0 inside */
+  double *elem_volume;     /* [m^dim] */
+  double *elem_hmin;       /* [m] smallest height of each element */
+  struct breach_mesh_bins *bins;
+};
+#define BREACH_MESH_VERSION 1u
+
+/* Tag of the group called `name` with dimension dim (-1: any), or -1. */
+BREACH_EXPORT int breach_mesh_group_tag(const struct breach_mesh *mesh,
+                                        const char *name, int dim);
+/* Element containing x (dim coordinates), or -1 when outside the mesh.
+ * hint: an element to start from (or -1).  bary (dim + 1 values, may be
+ * NULL) receives the barycentric coordinates of x in that element. */
+BREACH_EXPORT breach_idx breach_mesh_locate(const struct breach_mesh *mesh,
+                                            const double *x, breach_idx hint,
+                                            double *bary);
+
+/* ------------------------------------------------------------------------ */
+/* Fields: named arrays on nodes, elements or particles.                      */
+
+typedef struct breach_fields breach_fields;
+typedef struct breach_field breach_field;
+
+enum breach_loc {
+  BREACH_LOC_NODE = 0,
+  BREACH_LOC_ELEM = 1,
+  BREACH_LOC_PARTICLE = 2,
+};
+
+enum breach_field_access {
+  BREACH_FIELD_READ = 1u << 0,  /* the declarer reads it */
+  BREACH_FIELD_WRITE = 1u << 1, /* the declarer writes it */
+  BREACH_FIELD_STATE = 1u << 2, /* part of the solution: restored on step
+                                   rollback and saved in checkpoints */
+};
+
+struct breach_field_spec {
+  const char *name;        /* e.g. "velocity", "porosity" */
+  enum breach_loc loc;
+  int ncomp;               /* components per entity (dim: write -1) */
+  int history;             /* previous steps kept besides the current one */
+  unsigned access;         /* breach_field_access bits */
+  const char *unit;        /* SI unit, e.g. "m/s" */
+  const char *doc;         /* one line */
+};
+
+/* Declare a field this plugin reads or writes (during create).  Declaring an
+ * existing name merges: location and components must agree, history and
+ * access are combined.  Data exist only after every module was created. */
+BREACH_EXPORT int breach_fields_declare(breach_fields *fields,
+                                        const struct breach_field_spec *spec,
+                                        const char *who);
+/* Field by name, or NULL. */
+BREACH_EXPORT breach_field *breach_fields_find(breach_fields *fields,
+                                               const char *name);
+/* Data of history slot `slot` (0: current, k: k steps back); entity-major:
+ * value c of entity i is data[i * ncomp + c].  NULL before allocation or
+ * when slot exceeds the history depth. */
+BREACH_EXPORT double *breach_field_data(breach_field *field, int slot);
+BREACH_EXPORT int breach_field_ncomp(const breach_field *field);
+BREACH_EXPORT breach_idx breach_field_count(const breach_field *field);
+BREACH_EXPORT enum breach_loc breach_field_loc(const breach_field *field);
+BREACH_EXPORT const char *breach_field_name(const breach_field *field);
+/* Change the number of particles (all particle fields; values of the first
+ * min(old, new) particles are kept).  Capacity grows geometrically. */
+BREACH_EXPORT int breach_fields_resize_particles(breach_fields *fields,
+                                                 breach_idx n);
+BREACH_EXPORT breach_idx breach_fields_particle_count(const breach_fields *f);
+
+/* A SUNDIALS serial N_Vector over a field slot, without copying (the vector
+ * borrows the data; N_VDestroy does not free it).  Returns NULL on error.
+ * The return type is void * to keep SUNDIALS headers out of this one;
+ * cast to N_Vector. */
+BREACH_EXPORT void *breach_field_nvector(breach_ctx *ctx, breach_field *field,
+                                         int slot);
+
+/* ------------------------------------------------------------------------ */
+/* Scene trees and parameters.                                                */
+
+/* A node of the scene's YAML tree.  Every node knows where it was written. */
+typedef struct breach_snode breach_snode;
+
+enum breach_snode_kind {
+  BREACH_SNODE_NULL = 0,
+  BREACH_SNODE_SCALAR = 1,
+  BREACH_SNODE_MAP = 2,
+  BREACH_SNODE_SEQ = 3,
+};
+
+BREACH_EXPORT enum breach_snode_kind breach_snode_kind(const breach_snode *n);
+/* Children of a map or sequence. */
+BREACH_EXPORT size_t breach_snode_size(const breach_snode *n);
+BREACH_EXPORT const breach_snode *breach_snode_at(const breach_snode *n,
+                                                  size_t i);
+/* Key of the i-th entry of a map. */
+BREACH_EXPORT const char *breach_snode_key(const breach_snode *n, size_t i);
+/* Value for key in a map (marks the entry as used), or NULL. */
+BREACH_EXPORT const breach_snode *breach_snode_get(const breach_snode *map,
+                                                   const char *key);
+/* Text of a scalar, or NULL. */
+BREACH_EXPORT const char *breach_snode_text(const breach_snode *n);
+/* "file:line:col" of the node. */
+BREACH_EXPORT const char *breach_snode_where(const breach_snode *n);
+/* Scalar conversions; on failure record "file:line:col: ..." in ctx.
+ * `unit` is the SI unit the value is wanted in ("m", "Pa", "1"); a value
+ * written with a unit ("35 mm") is converted, an incompatible unit is an
+ * error.  NULL unit: a plain number. */
+BREACH_EXPORT int breach_snode_double(breach_ctx *ctx, const breach_snode *n,
+                                      const char *unit, double *out);
+BREACH_EXPORT int breach_snode_int(breach_ctx *ctx, const breach_snode *n,
+                                   long *out);
+BREACH_EXPORT int breach_snode_bool(breach_ctx *ctx, const breach_snode *n,
+                                    bool *out);
+/* A sequence of numbers, written [a, b, c]: out receives up to max values,
+ * *len the count. */
+BREACH_EXPORT int breach_snode_doubles(breach_ctx *ctx, const breach_snode *n,
+                                       const char *unit, double *out,
+                                       size_t max, size_t *len);
+
+enum breach_param_type {
+  BREACH_PARAM_DOUBLE = 1,
+  BREACH_PARAM_INT = 2,
+  BREACH_PARAM_BOOL = 3,
+  BREACH_PARAM_STRING = 4,
+  BREACH_PARAM_CHOICE = 5,  /* one of `choices`, "a|b|c" */
+  BREACH_PARAM_VECTOR = 6,  /* numbers; `len` of them (0: any count) */
+  BREACH_PARAM_ANGLE = 7,   /* degrees in the scene, key ends in _deg;
+                               read in radians with breach_param_angle */
+  BREACH_PARAM_PLUGIN = 8,  /* a plugin of kind `choices` ("resistance"):
+                               written as a name or {law: name, ...} */
+  BREACH_PARAM_TREE = 9,    /* any subtree, checked by the plugin itself */
+};
+
+enum breach_param_flags {
+  BREACH_PARAM_MIN_EXCLUSIVE = 1u << 0,
+  BREACH_PARAM_MAX_EXCLUSIVE = 1u << 1,
+};
+
+/* One entry of a plugin's parameter schema; arrays end with an entry whose
+ * name is NULL (BREACH_PARAM_END). */
+struct breach_param {
+  const char *name;        /* key in the scene */
+  enum breach_param_type type;
+  const char *unit;        /* SI unit ("m", "Pa s", "kg/m^3", "1", "deg") */
+  const char *def;         /* default as written in a scene; NULL: required */
+  double min, max;         /* allowed range for numbers (0, 0: unbounded) */
+  unsigned flags;          /* breach_param_flags */
+  const char *choices;     /* CHOICE: "a|b|c"; PLUGIN: the kind's name */
+  int len;                 /* VECTOR: number of values (0: any) */
+  const char *doc;         /* one line: what it is and why it matters */
+};
+#define BREACH_PARAM_END {NULL, 0, NULL, NULL, 0, 0, 0, NULL, 0, NULL}
+
+/* Validated parameter values of one plugin instance. */
+typedef struct breach_params breach_params;
+
+/* Accessors; `name` must be in the plugin's schema and of that type.  A
+ * wrong name or type is a programming error: logged, and the value returned
+ * is NaN / 0 / NULL. */
+BREACH_EXPORT double breach_param_double(const breach_params *p,
+                                         const char *name);
+BREACH_EXPORT long breach_param_int(const breach_params *p, const char *name);
+BREACH_EXPORT bool breach_param_bool(const breach_params *p, const char *name);
+BREACH_EXPORT const char *breach_param_string(const breach_params *p,
+                                              const char *name);
+/* [rad] an ANGLE parameter, converted from the scene's degrees. */
+BREACH_EXPORT double breach_param_angle(const breach_params *p,
+                                        const char *name);
+BREACH_EXPORT const double *breach_param_vector(const breach_params *p,
+                                                const char *name, size_t *len);
+/* The plugin instance of a PLUGIN parameter (created by the kernel). */
+BREACH_EXPORT const struct breach_instance *
+breach_param_instance(const breach_params *p, const char *name);
+/* The scene node of a parameter (TREE parameters; any for locations). */
+BREACH_EXPORT const breach_snode *breach_param_node(const breach_params *p,
+                                                    const char *name);
+/* Whether the scene gave the value (false: the default is used). */
+BREACH_EXPORT bool breach_param_given(const breach_params *p,
+                                      const char *name);
+
+/* ------------------------------------------------------------------------ */
+/* Plugin descriptor.                                                        */
+
+enum breach_kind {
+  BREACH_KIND_RESISTANCE = 1,
+  BREACH_KIND_CONSTITUTIVE = 2,
+  BREACH_KIND_MODULE = 3,
+  BREACH_KIND_TRANSFER = 4,
+};
+
+struct breach_plugin {
+  uint32_t abi;            /* BREACH_ABI at build time */
+  uint32_t version;        /* the plugin's own version, major << 16 | minor */
+  const char *name;        /* "ergun" */
+  enum breach_kind kind;
+  const char *summary;     /* one line */
+  const struct breach_param *params;  /* schema, BREACH_PARAM_END-terminated */
+  const void *methods;     /* kind-specific table, starting with a version */
+};
+
+/* Name of the one symbol every plugin exports. */
+#define BREACH_PLUGIN_SYMBOL "breach_plugin_entry"
+#define BREACH_PLUGIN_DEFINE(descriptor)                                      \
+  __attribute__((visibility("default"))) const struct breach_plugin *        \
+  breach_plugin_entry(void);                                                  \
+  const struct breach_plugin *breach_plugin_entry(void)                       \
+  {                                                                           \
+    return &(descriptor);                                                     \
+  }
+
+/* A created plugin: descriptor, validated parameters and state memory. */
+struct breach_instance {
+  const struct breach_plugin *plugin;
+  const breach_params *params;
+  void *state;             /* state_size bytes, zeroed, owned by the kernel */
+  breach_ctx *ctx;
+};
+
+/* Kind name ("resistance") and back. */
+BREACH_EXPORT const char *breach_kind_name(enum breach_kind kind);
+
+/* ------------------------------------------------------------------------ */
+/* Kind `resistance`: the porous drag law i(|u|).                            */
+
+/* One batch of points at which to evaluate a law. */
+struct breach_resistance_batch {
+  size_t n;
+  const double *porosity;  /* [1] in (0, 1]; 1 is clear water */
+  const double *diameter;  /* [m] characteristic grain diameter (D50) */
+  const double *speed;     /* [m/s] |u - u_s|, Darcy (superficial) speed */
+  double density;          /* [kg/m^3] fluid */
+  double viscosity;        /* [Pa s] fluid, dynamic */
+};
+
+struct breach_resistance_methods {
+  uint32_t version;        /* BREACH_RESISTANCE_VERSION */
+  size_t state_size;
+  /* Read parameters into state.  Optional. */
+  int (*init)(void *state, const breach_params *params, breach_ctx *ctx);
+  /* [Pa/m] magnitude of the pressure drop per length, |i|, n values.
+   * Required.  Must be 0 where porosity is 1 and never negative. */
+  int (*drop)(const void *state, const struct breach_resistance_batch *in,
+              double *drop, breach_ctx *ctx);
+  /* [Pa s/m^2] d|i|/d|u|.  Optional: the kernel falls back to a centred
+   * finite difference of `drop`. */
+  int (*slope)(const void *state, const struct breach_resistance_batch *in,
+               double *slope, breach_ctx *ctx);
+  /* For laws of the form i = a u + b |u| u: a [Pa s/m^2] and b [kg/m^4],
+   * independent of |u|.  Optional (NULL: the law is not quadratic). */
+  int (*quadratic)(const void *state, const struct breach_resistance_batch *in,
+                   double *a, double *b, breach_ctx *ctx);
+  void (*destroy)(void *state);  /* optional */
+};
+#define BREACH_RESISTANCE_VERSION 1u
+
+/* What breach_resistance_eval fills; any pointer may be NULL. */
+struct breach_resistance_result {
+  double *drop;            /* [Pa/m] |i| */
+  double *slope;           /* [Pa s/m^2] d|i|/d|u| */
+  double *secant;          /* [Pa s/m^2] |i| / |u| (the slope at |u| = 0), so
+                              that the drag vector is secant * u */
+};
+
+/* Evaluate a resistance-law instance over a batch, with the kernel's
+ * fallbacks for optional methods.  Checks the results are finite and
+ * non-negative and names the first bad point otherwise. */
+BREACH_EXPORT int breach_resistance_eval(const struct breach_instance *law,
+                                         const struct breach_resistance_batch *in,
+                                         const struct breach_resistance_result *out);
+
+/* ------------------------------------------------------------------------ */
+/* Kernel services for modules and transfers.                                 */
+
+typedef struct breach_output breach_output;
+typedef struct breach_series breach_series;
+typedef struct breach_checkpoint breach_checkpoint;
+
+/* What a module or transfer receives at creation; valid until destroy. */
+struct breach_env {
+  uint32_t version;        /* BREACH_ENV_VERSION */
+  breach_ctx *ctx;
+  const char *name;        /* instance name in the scene */
+  const struct breach_mesh *mesh;
+  breach_fields *fields;
+  const breach_params *params;
+  const breach_snode *node;   /* the instance's whole scene entry */
+  breach_output *output;
+  const char *output_dir;     /* where this run writes */
+};
+#define BREACH_ENV_VERSION 1u
+
+/* A CSV time series in the output directory: `columns` comma separated
+ * ("t,inflow,outflow"), one row per breach_series_row.  Rows are written on
+ * accepted steps only; the file is flushed at every output time. */
+BREACH_EXPORT int breach_series_open(breach_output *out, const char *name,
+                                     const char *columns, breach_series **s);
+BREACH_EXPORT int breach_series_row(breach_series *s, const double *values);
+
+/* Named binary blobs in a checkpoint, for module state kept outside fields. */
+BREACH_EXPORT int breach_checkpoint_put(breach_checkpoint *cp, const char *key,
+                                        const void *data, size_t bytes);
+/* *bytes in: capacity; out: size.  BREACH_ERR_INPUT when missing/too small. */
+BREACH_EXPORT int breach_checkpoint_get(breach_checkpoint *cp, const char *key,
+                                        void *data, size_t *bytes);
+
+/* Trap non-finite values in a field slot: returns BREACH_ERR_NONFINITE with
+ * "module: field 'name' is NaN at node 123 (x, y) at t = ..." for the first
+ * bad entry. */
+BREACH_EXPORT int breach_field_check_finite(breach_ctx *ctx,
+                                            const struct breach_mesh *mesh,
+                                            breach_field *field, double t,
+                                            const char *who);
+
+/* ------------------------------------------------------------------------ */
+/* Kind `module`: a physics solver the scheduler advances.                   */
+
+struct breach_module_methods {
+  uint32_t version;        /* BREACH_MODULE_VERSION */
+  size_t state_size;
+  /* Read parameters, declare fields.  No field data exist yet. */
+  int (*create)(void *state, const struct breach_env *env);
+  /* Fields are allocated: set initial conditions at time t0.  Optional. */
+  int (*init)(void *state, double t0);
+  /* [s] largest stable step from time t; INFINITY when unlimited.
+   * Optional (NULL: unlimited). */
+  int (*stable_dt)(void *state, double t, double *dt);
+  /* Advance from t to t + dt.  Return BREACH_RETRY to reject the step. */
+  int (*advance)(void *state, double t, double dt);
+  /* The step that ended at t was accepted.  Optional. */
+  int (*accept)(void *state, double t);
+  /* The step is being undone: restore internal state to time t.  Fields with
+   * BREACH_FIELD_STATE are restored by the kernel.  Optional. */
+  int (*rollback)(void *state, double t);
+  /* An output time: write module-specific output.  Optional. */
+  int (*output)(void *state, double t);
+  /* Save / restore state kept outside fields.  Optional. */
+  int (*save)(void *state, breach_checkpoint *cp);
+  int (*load)(void *state, breach_checkpoint *cp);
+  /* Print end-of-run figures (timers, counters) through the logger. */
+  void (*report)(void *state);
+  void (*destroy)(void *state);  /* optional */
+};
+#define BREACH_MODULE_VERSION 1u
+
+/* ------------------------------------------------------------------------ */
+/* Kind `transfer`: moves data between modules after one of them advanced.    */
+
+struct breach_transfer_methods {
+  uint32_t version;        /* BREACH_TRANSFER_VERSION */
+  size_t state_size;
+  int (*create)(void *state, const struct breach_env *env);
+  /* Fields are allocated.  Optional. */
+  int (*init)(void *state);
+  int (*apply)(void *state, double t);
+  void (*destroy)(void *state);  /* optional */
+};
+#define BREACH_TRANSFER_VERSION 1u
+
+/* ------------------------------------------------------------------------ */
+/* Sparse linear algebra.                                                    */
+
+/* Compressed sparse rows; columns sorted within each row. */
+struct breach_csr {
+  breach_idx n_rows;
+  breach_idx n_cols;
+  breach_idx *row_ptr;     /* n_rows + 1 */
+  breach_idx *col;         /* nnz */
+  double *val;             /* nnz */
+};
+
+/* Pattern with `block` x `block` entries per node pair of a node graph in
+ * CSR form (e.g. mesh->n2n_ptr, mesh->n2n); values zero. */
+BREACH_EXPORT int breach_csr_create_from_graph(breach_ctx *ctx, breach_idx n,
+                                               const breach_idx *ptr,
+                                               const breach_idx *adj,
+                                               int block,
+                                               struct breach_csr **A);
+BREACH_EXPORT void breach_csr_destroy(struct breach_csr **A);
+/* Position of entry (i, j) in col/val, or -1 when outside the pattern. */
+BREACH_EXPORT breach_idx breach_csr_find(const struct breach_csr *A,
+                                         breach_idx i, breach_idx j);
+BREACH_EXPORT void breach_csr_zero(struct breach_csr *A);
+/* y = A x */
+BREACH_EXPORT void breach_csr_matvec(const struct breach_csr *A,
+                                     const double *x, double *y);
+
+typedef struct breach_solver breach_solver;
+
+enum breach_solver_kind {
+  BREACH_SOLVER_CHOLMOD = 1, /* symmetric positive definite */
+  BREACH_SOLVER_KLU = 2,     /* general square */
+  BREACH_SOLVER_UMFPACK = 3, /* general square */
+};
+
+/* Symbolic analysis of A's pattern, done once; the pattern must not change
+ * afterwards. */
+BREACH_EXPORT int breach_solver_create(breach_ctx *ctx,
+                                       enum breach_solver_kind kind,
+                                       const struct breach_csr *A,
+                                       breach_solver **solver);
+/* Numeric factorisation with A's current values (same pattern). */
+BREACH_EXPORT int breach_solver_factor(breach_solver *solver,
+                                       const struct breach_csr *A);
+/* x = A^-1 b with the last factorisation; x and b may alias. */
+BREACH_EXPORT int breach_solver_solve(breach_solver *solver, const double *b,
+                                      double *x);
+BREACH_EXPORT void breach_solver_destroy(breach_solver **solver);
+
+struct breach_solver_stats {
+  long symbolic;           /* symbolic analyses done */
+  long numeric;            /* numeric factorisations done */
+  long solves;
+  double time_symbolic;    /* [s] wall time */
+  double time_numeric;
+  double time_solve;
+};
+BREACH_EXPORT void breach_solver_get_stats(const breach_solver *solver,
+                                           struct breach_solver_stats *stats);
+
+/* ------------------------------------------------------------------------ */
+/* Timers: per-phase wall time, reported at the end of a run.                */
+
+typedef struct breach_timer breach_timer;
+/* A named timer owned by the context ("fluid/pressure"); same name, same
+ * timer. */
+BREACH_EXPORT breach_timer *breach_timer_get(breach_ctx *ctx, const char *name);
+BREACH_EXPORT void breach_timer_start(breach_timer *t);
+BREACH_EXPORT void breach_timer_stop(breach_timer *t);
+BREACH_EXPORT double breach_wtime(void); /* [s] monotonic wall clock */
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* BREACH_PLUGIN_H */

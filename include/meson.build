@@ -1,0 +1,1 @@
+install_headers('breach/breach.h', 'breach/plugin.h', subdir : 'breach')

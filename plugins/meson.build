@@ -1,0 +1,31 @@
+# Every plugin is one shared module named <kind>-<name>.so, built into
+# build/plugins/ (found there when breach runs uninstalled) and installed
+# into <libdir>/breach/plugins.  Plugins link no kernel library: the kernel
+# symbols they call are resolved against the program that loads them.
+
+plugin_c_args = []
+
+# name : [sources, extra dependencies, install]
+breach_plugins = {
+  'resistance-darcy' : [files('resistance/darcy.c'), [], true],
+  'resistance-ergun' : [files('resistance/ergun.c'), [], true],
+  'resistance-forchheimer' : [files('resistance/forchheimer.c'), [], true],
+  'resistance-exponential' : [files('resistance/exponential.c'), [], true],
+  'resistance-custom' : [files('resistance/custom.c'), [matheval_dep], true],
+  'transfer-copy' : [files('transfer/copy.c'), [], true],
+  'module-test-decay' : [files('test/decay.c'), [], false],
+  'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
+  'resistance-test-abi' : [files('test/abi-law.c'), [], false],
+}
+
+breach_plugin_targets = []
+foreach name, spec : breach_plugins
+  breach_plugin_targets += shared_module(name, spec[0],
+    name_prefix : '',
+    include_directories : inc,
+    c_args : plugin_c_args,
+    dependencies : [m_dep, omp_dep] + spec[1],
+    gnu_symbol_visibility : 'hidden',
+    install : spec[2],
+    install_dir : plugin_install_dir)
+endforeach

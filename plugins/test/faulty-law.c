@@ -1,0 +1,3 @@
+/* placeholder */
+#include <breach/plugin.h>
+typedef int breach_placeholder_;

@@ -1,0 +1,119 @@
+#include "test.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int t_failures;
+
+void t_fail(const char *file, int line, const char *fmt, ...)
+{
+  va_list ap;
+  fprintf(stderr, "%s:%d: ", file, line);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+  t_failures++;
+}
+
+void t_check_error(const char *file, int line, const char *what,
+                   breach_ctx *ctx, int rc, int code, const char *needle)
+{
+  const char *msg = breach_error_message(ctx);
+  if (rc != code) {
+    t_fail(file, line, "%s returned %d, expected %d (message: %s)", what, rc,
+           code, msg);
+  } else if (needle && !strstr(msg, needle)) {
+    t_fail(file, line, "%s: message \"%s\" does not contain \"%s\"", what,
+           msg, needle);
+  } else {
+    printf("  expected error: %s\n", msg);
+  }
+  breach_error_clear(ctx);
+}
+
+breach_ctx *t_ctx(void)
+{
+  breach_ctx *ctx = NULL;
+  if (breach_ctx_create(&ctx) != 0) {
+    fprintf(stderr, "cannot create a context\n");
+    exit(2);
+  }
+  const char *spec = getenv("BREACH_TEST_LOG");
+  breach_ctx_set_log_spec(ctx, spec ? spec : "warn");
+  breach_ctx_add_default_plugin_paths(ctx);
+  return ctx;
+}
+
+static char *rotate(void)
+{
+  static char buf[8][4096];
+  static int k;
+  k = (k + 1) % 8;
+  return buf[k];
+}
+
+const char *t_data(const char *name)
+{
+  char *b = rotate();
+  const char *dir = getenv("BREACH_TEST_DATA");
+  snprintf(b, 4096, "%s/%s", dir ? dir : "tests/data", name);
+  return b;
+}
+
+const char *t_source(const char *relpath)
+{
+  char *b = rotate();
+  const char *dir = getenv("BREACH_SOURCE_ROOT");
+  snprintf(b, 4096, "%s/%s", dir ? dir : ".", relpath);
+  return b;
+}
+
+static char t_dir[4096];
+
+static void t_cleanup(void)
+{
+  if (t_failures == 0 && t_dir[0] && !getenv("BREACH_TEST_KEEP")) {
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", t_dir);
+    if (system(cmd) != 0) fprintf(stderr, "cannot remove %s\n", t_dir);
+  }
+}
+
+const char *t_tmpdir(void)
+{
+  if (!t_dir[0]) {
+    const char *base = getenv("TMPDIR");
+    snprintf(t_dir, sizeof t_dir, "%s/breach-test-XXXXXX", base ? base : "/tmp");
+    if (!mkdtemp(t_dir)) {
+      perror("mkdtemp");
+      exit(2);
+    }
+    atexit(t_cleanup);
+  }
+  return t_dir;
+}
+
+const char *t_write_file(const char *dir, const char *name, const char *text)
+{
+  char *b = rotate();
+  snprintf(b, 4096, "%s/%s", dir, name);
+  FILE *f = fopen(b, "wb");
+  if (!f || fwrite(text, 1, strlen(text), f) != strlen(text)) {
+    perror(b);
+    exit(2);
+  }
+  fclose(f);
+  return b;
+}
+
+int t_done(const char *name)
+{
+  if (t_failures)
+    printf("%s: %d check(s) failed\n", name, t_failures);
+  else
+    printf("%s: all checks passed\n", name);
+  return t_failures ? 1 : 0;
+}

@@ -1,0 +1,60 @@
+/* A small test harness: checks that report file:line and what differed,
+ * and helpers for temporary directories and test data. */
+#ifndef BREACH_TEST_H
+#define BREACH_TEST_H
+
+#include <breach/plugin.h>
+#include <math.h>
+#include <stdio.h>
+
+extern int t_failures;
+
+void t_fail(const char *file, int line, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+#define T_CHECK(cond)                                                         \
+  do {                                                                        \
+    if (!(cond)) t_fail(__FILE__, __LINE__, "check failed: %s", #cond);       \
+  } while (0)
+#define T_CHECK_MSG(cond, ...)                                                \
+  do {                                                                        \
+    if (!(cond)) t_fail(__FILE__, __LINE__, __VA_ARGS__);                     \
+  } while (0)
+/* |a - b| <= tol */
+#define T_CLOSE(a, b, tol)                                                    \
+  do {                                                                        \
+    double t_a_ = (a), t_b_ = (b), t_tol_ = (tol);                            \
+    if (!(fabs(t_a_ - t_b_) <= t_tol_))                                       \
+      t_fail(__FILE__, __LINE__, "%s = %.17g, expected %s = %.17g (tol %g)",  \
+             #a, t_a_, #b, t_b_, t_tol_);                                     \
+  } while (0)
+/* expr returns 0; otherwise print the context's error. */
+#define T_OK(ctx, expr)                                                       \
+  do {                                                                        \
+    int t_rc_ = (expr);                                                       \
+    if (t_rc_ != 0)                                                           \
+      t_fail(__FILE__, __LINE__, "%s returned %d: %s", #expr, t_rc_,          \
+             breach_error_message(ctx));                                      \
+  } while (0)
+/* expr fails with `code` and the error message contains `needle`. */
+#define T_ERR(ctx, expr, code, needle)                                        \
+  t_check_error(__FILE__, __LINE__, #expr, (ctx), (expr), (code), (needle))
+
+void t_check_error(const char *file, int line, const char *what,
+                   breach_ctx *ctx, int rc, int code, const char *needle);
+
+/* A context whose log goes to stderr at WARN level (BREACH_TEST_LOG
+ * overrides with a log spec). */
+breach_ctx *t_ctx(void);
+/* Absolute path of a file in tests/data (static buffer rotated 8 ways). */
+const char *t_data(const char *name);
+/* Absolute path of a file in the source tree. */
+const char *t_source(const char *relpath);
+/* A fresh temporary directory, removed at exit unless the test failed. */
+const char *t_tmpdir(void);
+/* Write `text` to dir/name and return the path (static buffer, 8 ways). */
+const char *t_write_file(const char *dir, const char *name, const char *text);
+/* Print the summary line and return the exit status. */
+int t_done(const char *name);
+
+#endif

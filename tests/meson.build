@@ -1,0 +1,19 @@
+# Test families: unit/ (fast, every commit), verify/ (against analytic or
+# measured results, small sizes), bench/ (run time against error, by hand).
+
+test_env = environment()
+test_env.set('BREACH_PLUGIN_PATH', plugin_build_dir)
+test_env.set('BREACH_TEST_DATA', meson.current_source_dir() / 'data')
+test_env.set('BREACH_SOURCE_ROOT', meson.project_source_root())
+test_env.set('BREACH_BUILD_ROOT', meson.project_build_root())
+test_env.set('UBSAN_OPTIONS', 'print_stacktrace=1:halt_on_error=1')
+test_env.set('ASAN_OPTIONS', 'detect_leaks=1:abort_on_error=1')
+
+test_common = static_library('breach-test-common', 'common/test.c',
+  include_directories : [inc, include_directories('common')],
+  dependencies : [breach_core_dep])
+test_common_dep = declare_dependency(link_with : test_common,
+  include_directories : include_directories('common'),
+  dependencies : [breach_core_dep])
+
+subdir('unit')

@@ -1,0 +1,28 @@
+# Unit tests: name 'unit/<family>-<what>', one executable per file.
+# Each area keeps its own list; add a line to yours.
+
+unit_tests = {}
+
+# context, registry, scheduler, run
+unit_tests += {
+  'ctx' : files('ctx.c'),
+}
+
+# scene, parameters, units
+
+# mesh
+
+# fields, output, checkpoints
+
+# linear algebra, resistance laws
+
+foreach name, src : unit_tests
+  test('unit/' + name,
+    executable('unit-' + name, src,
+      dependencies : [test_common_dep],
+      export_dynamic : true),
+    suite : 'unit',
+    env : test_env,
+    depends : breach_plugin_targets,
+    timeout : 120)
+endforeach
