@@ -460,6 +460,44 @@ BREACH_EXPORT void breach_csr_zero(struct breach_csr *A);
 /* y = A x */
 BREACH_EXPORT void breach_csr_matvec(const struct breach_csr *A,
                                      const double *x, double *y);
+/* A(i, j) += v.  BREACH_ERR_ARG when (i, j) is outside the pattern (the
+ * pattern never grows).  For one-off entries (boundary rows); element
+ * assembly in a time loop uses a scatter map. */
+BREACH_EXPORT int breach_csr_add(breach_ctx *ctx, struct breach_csr *A,
+                                 breach_idx i, breach_idx j, double v);
+
+/* Positions in A->val of every element's (nv * block)^2 entries, found once
+ * per topology so that assembly is a scatter with no search.  Element e's
+ * local dof a = k * block + c (k: local node, c: component) is global dof
+ * conn[e * nv + k] * block + c; pos[e * m * m + a * m + b] is the position
+ * of entry (a, b), m = nv * block. */
+struct breach_csr_map {
+  breach_idx n_elems;
+  int m;                   /* nv * block: rows of one element matrix */
+  breach_idx *pos;         /* n_elems * m * m */
+};
+/* Build the map for n_elems elements of nv nodes (conn: n_elems * nv node
+ * ids).  BREACH_ERR_INPUT naming the element and node pair when an entry is
+ * outside the pattern. */
+BREACH_EXPORT int breach_csr_map_create(breach_ctx *ctx,
+                                        const struct breach_csr *A, int block,
+                                        breach_idx n_elems, int nv,
+                                        const breach_idx *conn,
+                                        struct breach_csr_map **map);
+BREACH_EXPORT void breach_csr_map_destroy(struct breach_csr_map **map);
+/* A += element e's dense m x m matrix Ke (row-major).  Not thread-safe for
+ * elements sharing nodes: colour the elements or assemble per thread. */
+BREACH_EXPORT void breach_csr_scatter(struct breach_csr *A,
+                                      const struct breach_csr_map *map,
+                                      breach_idx e, const double *Ke);
+/* Impose x_r = g[r] on the rows r with fixed[r] != 0 and keep a symmetric
+ * matrix symmetric: row and column r become zero with 1 on the diagonal,
+ * b[r] = g[r], and the free rows move the known column to b
+ * (b[j] -= A(j, r) g[r]).  The pattern keeps every entry.  BREACH_ERR_INPUT
+ * when a fixed row has no diagonal entry. */
+BREACH_EXPORT int breach_csr_dirichlet(breach_ctx *ctx, struct breach_csr *A,
+                                       const unsigned char *fixed,
+                                       const double *g, double *b);
 
 typedef struct breach_solver breach_solver;
 

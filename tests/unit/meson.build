@@ -15,6 +15,10 @@ unit_tests += {
 # fields, output, checkpoints
 
 # linear algebra, resistance laws
+unit_tests += {
+  'csr' : files('csr.c'),
+  'solver' : files('solver.c'),
+}
 
 foreach name, src : unit_tests
   test('unit/' + name,

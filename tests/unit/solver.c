@@ -1,0 +1,141 @@
+/* Direct solvers: 2D Poisson on a structured grid against a known solution
+ * with CHOLMOD, KLU and UMFPACK; one symbolic analysis over many numeric
+ * factorisations; singular and indefinite matrices give clear errors. */
+#include "ctx.h"
+#include "test.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+enum { NX = 23, NY = 17, N = NX * NY };
+
+/* [1] relative solution error accepted from a direct solve of a matrix with
+ * condition number ~1e3: many orders above round-off, far below any bug */
+#define SOLVE_REL_TOL 1e-10
+
+/* 5-point grid graph with self loops, sorted. */
+static void grid_graph(breach_idx *ptr, breach_idx *adj)
+{
+  breach_idx k = 0;
+  ptr[0] = 0;
+  for (int j = 0; j < NY; j++)
+    for (int i = 0; i < NX; i++) {
+      int node = j * NX + i;
+      if (j > 0) adj[k++] = node - NX;
+      if (i > 0) adj[k++] = node - 1;
+      adj[k++] = node;
+      if (i < NX - 1) adj[k++] = node + 1;
+      if (j < NY - 1) adj[k++] = node + NX;
+      ptr[node + 1] = k;
+    }
+}
+
+/* -Laplace with Dirichlet outside the grid, plus `shift` on the diagonal;
+ * `asym` adds a skew part (an upwinded convection) for the LU solvers. */
+static void fill_poisson(struct breach_csr *A, double shift, double asym)
+{
+  for (breach_idx r = 0; r < A->n_rows; r++)
+    for (breach_idx k = A->row_ptr[r]; k < A->row_ptr[r + 1]; k++) {
+      breach_idx c = A->col[k];
+      A->val[k] = c == r ? 4.0 + shift : c == r - 1 ? -1.0 - asym : -1.0;
+    }
+}
+
+static double solve_error(breach_ctx *ctx, breach_solver *s,
+                          const struct breach_csr *A, bool alias)
+{
+  static double xe[N], b[N], x[N];
+  for (int k = 0; k < N; k++) {
+    int i = k % NX, j = k / NX;
+    xe[k] = sin(0.3 * i) * cos(0.2 * j) + 0.01 * i * j;
+  }
+  breach_csr_matvec(A, xe, b);
+  if (alias) {
+    T_OK(ctx, breach_solver_solve(s, b, b));
+    memcpy(x, b, sizeof x);
+  } else {
+    T_OK(ctx, breach_solver_solve(s, b, x));
+  }
+  double err = 0, ref = 0;
+  for (int k = 0; k < N; k++) {
+    err = fmax(err, fabs(x[k] - xe[k]));
+    ref = fmax(ref, fabs(xe[k]));
+  }
+  return err / ref;
+}
+
+static void test_kind(breach_ctx *ctx, enum breach_solver_kind kind,
+                      const char *name, double asym)
+{
+  static breach_idx ptr[N + 1], adj[5 * N];
+  grid_graph(ptr, adj);
+  struct breach_csr *A = NULL;
+  T_OK(ctx, breach_csr_create_from_graph(ctx, N, ptr, adj, 1, &A));
+  fill_poisson(A, 0.0, asym);
+  breach_solver *s = NULL;
+  T_OK(ctx, breach_solver_create(ctx, kind, A, &s));
+  T_ERR(ctx, breach_solver_solve(s, A->val, A->val), BREACH_ERR_ARG,
+        "solve without a successful factorisation");
+
+  double worst = 0;
+  for (int it = 0; it < 4; it++) {
+    fill_poisson(A, 0.5 * it, asym * (1 + it));
+    T_OK(ctx, breach_solver_factor(s, A));
+    worst = fmax(worst, solve_error(ctx, s, A, it % 2 == 1));
+  }
+  T_CHECK_MSG(worst < SOLVE_REL_TOL, "%s: relative error %g", name, worst);
+  struct breach_solver_stats st;
+  breach_solver_get_stats(s, &st);
+  T_CHECK(st.symbolic == 1 && st.numeric == 4 && st.solves == 4);
+  T_CHECK(st.time_symbolic >= 0 && st.time_numeric >= 0 &&
+          st.time_solve >= 0);
+  printf("%s: %d unknowns, max relative error %.2e, symbolic %.2e s, "
+         "numeric %.2e s (4), solve %.2e s (4)\n",
+         name, N, worst, st.time_symbolic, st.time_numeric, st.time_solve);
+
+  /* a different pattern is refused */
+  struct breach_csr smaller = *A;
+  smaller.n_rows = smaller.n_cols = N - 1;
+  T_ERR(ctx, breach_solver_factor(s, &smaller), BREACH_ERR_ARG,
+        "pattern changed");
+
+  /* singular (a zero row and column) or, for CHOLMOD, indefinite */
+  const breach_idx bad = 17;
+  if (kind == BREACH_SOLVER_CHOLMOD) {
+    A->val[breach_csr_find(A, bad, bad)] = -4.0;
+    T_ERR(ctx, breach_solver_factor(s, A), BREACH_ERR_SOLVER,
+          "CHOLMOD: matrix not positive definite at column 17");
+  } else {
+    for (breach_idx r = 0; r < A->n_rows; r++)
+      for (breach_idx k = A->row_ptr[r]; k < A->row_ptr[r + 1]; k++)
+        if (r == bad || A->col[k] == bad) A->val[k] = 0.0;
+    T_ERR(ctx, breach_solver_factor(s, A), BREACH_ERR_SOLVER,
+          kind == BREACH_SOLVER_KLU ? "KLU: singular matrix at column 17"
+                                    : "UMFPACK: singular matrix (status 1)");
+  }
+  T_ERR(ctx, breach_solver_solve(s, A->val, A->val), BREACH_ERR_ARG,
+        "without a successful factorisation");
+  /* and recovers with good values */
+  fill_poisson(A, 0.0, asym);
+  T_OK(ctx, breach_solver_factor(s, A));
+  T_CHECK(solve_error(ctx, s, A, false) < SOLVE_REL_TOL);
+  breach_solver_get_stats(s, &st);
+  T_CHECK(st.symbolic == 1);
+  breach_solver_destroy(&s);
+  T_CHECK(s == NULL);
+  breach_csr_destroy(&A);
+}
+
+int main(void)
+{
+  breach_ctx *ctx = t_ctx();
+  test_kind(ctx, BREACH_SOLVER_CHOLMOD, "CHOLMOD", 0.0);
+  test_kind(ctx, BREACH_SOLVER_KLU, "KLU", 0.3);
+  test_kind(ctx, BREACH_SOLVER_UMFPACK, "UMFPACK", 0.3);
+
+  breach_solver *s = NULL;
+  T_ERR(ctx, breach_solver_create(ctx, (enum breach_solver_kind)9, NULL, &s),
+        BREACH_ERR_ARG, "unknown kind 9");
+  breach_ctx_destroy(&ctx);
+  return t_done("solver");
+}
