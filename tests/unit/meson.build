@@ -13,11 +13,17 @@ unit_tests += {
 # mesh
 
 # fields, output, checkpoints
+unit_tests += {
+  'fields' : files('fields.c'),
+  'output' : files('output.c'),
+  'checkpoint' : files('checkpoint.c'),
+}
 
 # linear algebra, resistance laws
 unit_tests += {
   'csr' : files('csr.c'),
   'solver' : files('solver.c'),
+  'resistance-eval' : files('resistance-eval.c'),
 }
 
 foreach name, src : unit_tests
