@@ -1,3 +1,341 @@
+/* The `breach` command. */
+#include <getopt.h>
+#include <stdarg.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "ctx.h"
-#include <stdio.h>
-int main(int argc, char **argv) { (void)argc; (void)argv; printf("breach %s\n", breach_version()); return 0; }
+#include "mesh.h"
+#include "registry.h"
+#include "run.h"
+#include "scene.h"
+
+/* Exit status of the command: success, an error in the input or the run,
+ * a usage error, and an interrupted run (checkpoint written), as shells
+ * report SIGINT. */
+enum {
+  EXIT_OK = 0,
+  EXIT_ERROR = 1,
+  EXIT_USAGE = 2,
+  EXIT_INTERRUPTED = 130,
+};
+
+static const char usage_text[] =
+  "usage: breach <command> [options]\n"
+  "\n"
+  "commands:\n"
+  "  run SCENE       run a scene\n"
+  "      -o, --output DIR    write into DIR instead of the scene's output.dir\n"
+  "      -r, --restart FILE  continue from a checkpoint\n"
+  "      -f, --overwrite     allow a non-empty output directory\n"
+  "      -p, --progress M    auto, line, log or none (default auto)\n"
+  "  check SCENE     validate a scene, its mesh and plugins, then stop\n"
+  "  plugins         list the plugins on the search path\n"
+  "      -d, --describe NAME   parameters of one plugin (kind-name or name)\n"
+  "  mesh FILE       read a mesh and print its quality report\n"
+  "  doc scene-reference     the scene reference (Markdown) from the schemas\n"
+  "  version         print the version\n"
+  "\n"
+  "options for every command:\n"
+  "  -l, --log SPEC      log levels, e.g. info or warn,fluid=debug\n"
+  "  -t, --threads N     OpenMP threads (default: all)\n"
+  "  -P, --plugin-path D add D to the front of the plugin search path\n"
+  "\n"
+  "BREACH_PLUGIN_PATH (colon separated) adds plugin directories.\n";
+
+static breach_run *volatile running;
+
+static void on_interrupt(int sig)
+{
+  (void)sig;
+  if (running) breach_run_interrupt(running);
+}
+
+static int fail(breach_ctx *ctx)
+{
+  fprintf(stderr, "breach: error: %s\n", breach_error_message(ctx));
+  return EXIT_ERROR;
+}
+
+__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "breach: ");
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fprintf(stderr, "\n(see breach --help)\n");
+  return EXIT_USAGE;
+}
+
+static int cmd_run(breach_ctx *ctx, const char *scene, const char *output,
+                   const char *restart, bool overwrite,
+                   enum breach_progress progress, bool check_only)
+{
+  struct breach_run_options o = {
+    .version = BREACH_RUN_OPTIONS_VERSION,
+    .output_dir = output,
+    .restart = restart,
+    .progress = progress,
+    .check_only = check_only,
+    .overwrite = overwrite || restart != NULL,
+  };
+  breach_run *run = NULL;
+  if (breach_run_open(ctx, scene, &o, &run)) return fail(ctx);
+  if (check_only) {
+    printf("%s: scene, mesh and plugins are valid\n", scene);
+    return EXIT_OK;
+  }
+  running = run;
+  struct sigaction sa = {.sa_handler = on_interrupt};
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  int rc = breach_run_execute(run);
+  running = NULL;
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  int status = EXIT_OK;
+  if (rc == BREACH_ERR_INTERRUPTED) {
+    fprintf(stderr, "breach: %s\n", breach_error_message(ctx));
+    status = EXIT_INTERRUPTED;
+  } else if (rc) {
+    status = fail(ctx);
+  }
+  breach_run_destroy(&run);
+  return status;
+}
+
+static void print_entry(void *user, const struct breach_plugin_entry *e)
+{
+  (void)user;
+  if (!e->plugin) {
+    printf("%-12s %-22s %-7s %s\n", "?", "(unusable)", "", e->error);
+    return;
+  }
+  const struct breach_plugin *p = e->plugin;
+  char version[32];
+  snprintf(version, sizeof version, "%u.%u", p->version >> 16,
+           p->version & 0xffffu);
+  printf("%-12s %-22s %-7s %s\n", breach_kind_name(p->kind), p->name, version,
+         p->summary ? p->summary : "");
+  printf("%-12s %-22s %-7s   %s\n", "", "", "", e->path);
+  int n = 0;
+  for (const struct breach_param *q = p->params; q && q->name; q++) n++;
+  if (n) {
+    printf("%-12s %-22s %-7s   parameters:", "", "", "");
+    for (const struct breach_param *q = p->params; q && q->name; q++)
+      printf(" %s", q->name);
+    printf("\n");
+  }
+}
+
+struct describe {
+  const char *name;
+  int found;
+};
+
+static void describe_entry(void *user, const struct breach_plugin_entry *e)
+{
+  struct describe *d = user;
+  if (!e->plugin) return;
+  const struct breach_plugin *p = e->plugin;
+  char full[256];
+  snprintf(full, sizeof full, "%s-%s", breach_kind_name(p->kind), p->name);
+  if (strcmp(d->name, p->name) != 0 && strcmp(d->name, full) != 0) return;
+  d->found++;
+  printf("### %s `%s` %u.%u\n\n%s\n\n", breach_kind_name(p->kind), p->name,
+         p->version >> 16, p->version & 0xffffu, p->summary ? p->summary : "");
+  if (p->params && p->params->name)
+    breach_schema_write_markdown(stdout, p->params);
+  else
+    printf("No parameters.\n");
+  printf("\n");
+}
+
+static int cmd_plugins(breach_ctx *ctx, const char *describe)
+{
+  if (describe) {
+    struct describe d = {.name = describe};
+    if (breach_registry_scan(ctx, describe_entry, &d)) return fail(ctx);
+    if (!d.found) {
+      fprintf(stderr, "breach: error: no plugin named '%s' on the search "
+              "path (breach plugins lists them)\n", describe);
+      return EXIT_ERROR;
+    }
+    return EXIT_OK;
+  }
+  printf("%-12s %-22s %-7s %s\n", "kind", "name", "version", "summary");
+  if (breach_registry_scan(ctx, print_entry, NULL)) return fail(ctx);
+  return EXIT_OK;
+}
+
+static int cmd_mesh(breach_ctx *ctx, const char *path)
+{
+  struct breach_mesh *mesh = NULL;
+  if (breach_mesh_load(ctx, path, &mesh)) return fail(ctx);
+  breach_ctx_set_log_level(ctx, BREACH_LOG_INFO);
+  breach_mesh_report(ctx, mesh);
+  breach_mesh_destroy(&mesh);
+  return EXIT_OK;
+}
+
+static void reference_entry(void *user, const struct breach_plugin_entry *e)
+{
+  enum breach_kind *kind = user;
+  if (!e->plugin || e->plugin->kind != *kind) return;
+  if (strncmp(e->plugin->name, "test-", 5) == 0) return; /* test plugins */
+  struct describe d = {.name = e->plugin->name};
+  describe_entry(&d, e);
+}
+
+static int cmd_doc(breach_ctx *ctx, const char *what)
+{
+  if (strcmp(what, "scene-reference") != 0)
+    return usage_error("unknown document '%s' (known: scene-reference)", what);
+  printf("# Scene reference\n\n"
+         "Generated by `breach doc scene-reference` from the parameter "
+         "schemas of the kernel and of the plugins on the search path; do "
+         "not edit by hand. The syntax of scene files is described in "
+         "[scene-syntax.md](scene-syntax.md).\n\n");
+  printf("## Kernel sections\n\n### `time`\n\n");
+  breach_schema_write_markdown(stdout, breach_run_time_schema());
+  printf("\n### `checkpoint`\n\n");
+  breach_schema_write_markdown(stdout, breach_run_checkpoint_schema());
+  printf("\n");
+  static const enum breach_kind kinds[] = {BREACH_KIND_MODULE,
+                                           BREACH_KIND_TRANSFER,
+                                           BREACH_KIND_RESISTANCE,
+                                           BREACH_KIND_CONSTITUTIVE};
+  for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {
+    enum breach_kind kind = kinds[k];
+    printf("## Plugins of kind `%s`\n\n", breach_kind_name(kind));
+    if (breach_registry_scan(ctx, reference_entry, &kind)) return fail(ctx);
+  }
+  return EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+  static const struct option long_options[] = {
+    {"output", required_argument, NULL, 'o'},
+    {"restart", required_argument, NULL, 'r'},
+    {"overwrite", no_argument, NULL, 'f'},
+    {"progress", required_argument, NULL, 'p'},
+    {"describe", required_argument, NULL, 'd'},
+    {"log", required_argument, NULL, 'l'},
+    {"threads", required_argument, NULL, 't'},
+    {"plugin-path", required_argument, NULL, 'P'},
+    {"help", no_argument, NULL, 'h'},
+    {NULL, 0, NULL, 0},
+  };
+  const char *output = NULL, *restart = NULL, *describe = NULL, *log = NULL;
+  const char *plugin_dirs[16];
+  int n_plugin_dirs = 0;
+  bool overwrite = false;
+  enum breach_progress progress = BREACH_PROGRESS_AUTO;
+  int threads = 0;
+  int c;
+  /* GNU getopt permutes: options may stand before or after the command */
+  while ((c = getopt_long(argc, argv, "o:r:fp:d:l:t:P:h", long_options, NULL)) != -1) {
+    switch (c) {
+    case 'o': output = optarg; break;
+    case 'r': restart = optarg; break;
+    case 'f': overwrite = true; break;
+    case 'd': describe = optarg; break;
+    case 'l': log = optarg; break;
+    case 'P':
+      if (n_plugin_dirs == 16) return usage_error("too many -P options");
+      plugin_dirs[n_plugin_dirs++] = optarg;
+      break;
+    case 't': {
+      char *end;
+      long v = strtol(optarg, &end, 10);
+      if (*end || v < 0 || v > 4096)
+        return usage_error("--threads takes a whole number, got '%s'", optarg);
+      threads = (int)v;
+      break;
+    }
+    case 'p':
+      if (strcmp(optarg, "auto") == 0) progress = BREACH_PROGRESS_AUTO;
+      else if (strcmp(optarg, "line") == 0) progress = BREACH_PROGRESS_LINE;
+      else if (strcmp(optarg, "log") == 0) progress = BREACH_PROGRESS_LOG;
+      else if (strcmp(optarg, "none") == 0) progress = BREACH_PROGRESS_NONE;
+      else return usage_error("--progress is auto, line, log or none, got '%s'", optarg);
+      break;
+    case 'h':
+      fputs(usage_text, stdout);
+      return EXIT_OK;
+    default:
+      return EXIT_USAGE;
+    }
+  }
+  const char *args[4] = {NULL, NULL, NULL, NULL};
+  int n_args = 0;
+  for (int i = optind; i < argc; i++) {
+    if (n_args == 4) return usage_error("unexpected argument '%s'", argv[i]);
+    args[n_args++] = argv[i];
+  }
+  if (n_args == 0) {
+    fputs(usage_text, stderr);
+    return EXIT_USAGE;
+  }
+  const char *cmd = args[0];
+  if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
+    printf("breach %s (plugin ABI %u.%u)\n", breach_version(), BREACH_ABI_MAJOR,
+           BREACH_ABI_MINOR);
+    return EXIT_OK;
+  }
+
+  breach_ctx *ctx = NULL;
+  if (breach_ctx_create(&ctx)) {
+    fprintf(stderr, "breach: error: out of memory\n");
+    return EXIT_ERROR;
+  }
+  int status = EXIT_OK;
+  if (log && breach_ctx_set_log_spec(ctx, log)) {
+    status = fail(ctx);
+    goto done;
+  }
+  breach_ctx_set_threads(ctx, threads);
+  for (int i = 0; i < n_plugin_dirs; i++)
+    if (breach_ctx_add_plugin_path(ctx, plugin_dirs[i])) {
+      status = fail(ctx);
+      goto done;
+    }
+  if (breach_ctx_add_default_plugin_paths(ctx)) {
+    status = fail(ctx);
+    goto done;
+  }
+
+  if (strcmp(cmd, "run") == 0 || strcmp(cmd, "check") == 0) {
+    if (n_args != 2) {
+      status = usage_error("%s takes one scene file", cmd);
+      goto done;
+    }
+    status = cmd_run(ctx, args[1], output, restart, overwrite, progress,
+                     strcmp(cmd, "check") == 0);
+  } else if (strcmp(cmd, "plugins") == 0) {
+    status = n_args == 1 ? cmd_plugins(ctx, describe)
+                         : usage_error("%s takes no argument", cmd);
+  } else if (strcmp(cmd, "mesh") == 0) {
+    status = n_args == 2 ? cmd_mesh(ctx, args[1])
+                         : usage_error("%s takes one mesh file", cmd);
+  } else if (strcmp(cmd, "doc") == 0) {
+    status = n_args == 2 ? cmd_doc(ctx, args[1])
+                         : usage_error("%s takes one document name", cmd);
+  } else {
+    static const char *const commands[] = {"run", "check", "plugins", "mesh",
+                                           "doc", "version"};
+    const char *hint = breach_suggest(cmd, commands, 6);
+    if (hint)
+      fprintf(stderr, "breach: unknown command '%s' (did you mean '%s'?)\n", cmd, hint);
+    else
+      fprintf(stderr, "breach: unknown command '%s' (see breach --help)\n", cmd);
+    status = EXIT_USAGE;
+  }
+done:
+  breach_ctx_destroy(&ctx);
+  return status;
+}

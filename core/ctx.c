@@ -1,5 +1,6 @@
 /* Context: logger, error state, plugin search path, timers, scratch. */
 #include "ctx.h"
+#include "registry.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -48,6 +49,8 @@ struct breach_ctx {
 
   breach_timer **timers;
   size_t n_timers;
+
+  struct breach_registry *registry;
 };
 
 const char *breach_status_text(int status)
@@ -96,6 +99,7 @@ void breach_ctx_destroy(breach_ctx **pctx)
   for (size_t i = 0; i < ctx->n_timers; i++) free(ctx->timers[i]);
   free(ctx->timers);
   if (ctx->sunctx) SUNContext_Free(&ctx->sunctx);
+  breach_registry_free(ctx->registry);
   free(ctx);
   *pctx = NULL;
 }
@@ -273,7 +277,8 @@ void *breach_realloc(breach_ctx *ctx, void *p, size_t n, size_t size)
                  "overflows", n, size);
     return NULL;
   }
-  void *q = realloc(p, n * size ? n * size : 1);
+  size_t bytes = n * size;
+  void *q = realloc(p, bytes ? bytes : 1);
   if (!q)
     BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "out of memory allocating %zu x %zu "
                  "bytes", n, size);
@@ -335,6 +340,18 @@ static bool running_uninstalled(void)
   const char *slash = strrchr(plugdir, '/');
   size_t root = slash ? (size_t)(slash - plugdir) : 0;
   return root > 0 && strncmp(exe, plugdir, root) == 0 && exe[root] == '/';
+}
+
+int breach_ctx_insert_plugin_path(breach_ctx *ctx, size_t pos, const char *dir)
+{
+  size_t n = ctx->n_paths;
+  BREACH_CALL(breach_ctx_add_plugin_path(ctx, dir));
+  if (ctx->n_paths == n) return BREACH_OK; /* already on the path */
+  char *added = ctx->paths[n];
+  if (pos > n) pos = n;
+  memmove(ctx->paths + pos + 1, ctx->paths + pos, (n - pos) * sizeof *ctx->paths);
+  ctx->paths[pos] = added;
+  return BREACH_OK;
 }
 
 int breach_ctx_add_default_plugin_paths(breach_ctx *ctx)
@@ -432,3 +449,8 @@ breach_timer *breach_ctx_timer_at(breach_ctx *ctx, size_t i)
 const char *breach_timer_name(const breach_timer *t) { return t->name; }
 double breach_timer_total(const breach_timer *t) { return t->total; }
 long breach_timer_calls(const breach_timer *t) { return t->calls; }
+
+struct breach_registry **breach_ctx_registry(breach_ctx *ctx)
+{
+  return &ctx->registry;
+}

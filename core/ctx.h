@@ -8,6 +8,10 @@
 size_t breach_ctx_plugin_path_count(const breach_ctx *ctx);
 const char *breach_ctx_plugin_path(const breach_ctx *ctx, size_t i);
 
+/* Insert a directory at position pos of the search path (0: searched
+ * first); a directory already on the path stays where it is. */
+int breach_ctx_insert_plugin_path(breach_ctx *ctx, size_t pos, const char *dir);
+
 /* The context's SUNDIALS context (SUNContext), created on first use;
  * NULL on failure (error recorded). */
 void *breach_ctx_sunctx(breach_ctx *ctx);
@@ -25,6 +29,11 @@ breach_timer *breach_ctx_timer_at(breach_ctx *ctx, size_t i);
 const char *breach_timer_name(const breach_timer *t);
 double breach_timer_total(const breach_timer *t); /* [s] */
 long breach_timer_calls(const breach_timer *t);
+
+/* The context's plugin registry slot (created by the registry on first
+ * use, freed with the context). */
+struct breach_registry;
+struct breach_registry **breach_ctx_registry(breach_ctx *ctx);
 
 /* Allocation helpers that record BREACH_ERR_NOMEM in ctx. */
 void *breach_calloc(breach_ctx *ctx, size_t n, size_t size);

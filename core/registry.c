@@ -1,3 +1,469 @@
-/* placeholder: filled in as the kernel is written */
-#include <breach/plugin.h>
-typedef int breach_placeholder_registry_;
+/* Plugin registry: plugins are shared objects named <kind>-<name>.so on the
+ * context's search path, loaded with libltdl, each exporting one entry that
+ * returns a versioned descriptor. */
+#include "registry.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <ltdl.h>
+
+#include "ctx.h"
+#include "scene.h"
+
+#define PLUGIN_SUFFIX ".so"
+
+struct loaded {
+  lt_dlhandle handle;
+  char *path;
+  const struct breach_plugin *plugin;
+};
+
+struct breach_registry {
+  struct loaded *items;
+  size_t n, cap;
+  bool ltdl_ready;
+};
+
+static const char *const kind_names[] = {NULL, "resistance", "constitutive",
+                                         "module", "transfer"};
+#define N_KINDS (sizeof kind_names / sizeof kind_names[0])
+
+const char *breach_kind_name(enum breach_kind kind)
+{
+  if ((size_t)kind < N_KINDS && kind_names[kind]) return kind_names[kind];
+  return "unknown";
+}
+
+enum breach_kind breach_kind_from_name(const char *name)
+{
+  for (size_t k = 1; k < N_KINDS; k++)
+    if (strcmp(name, kind_names[k]) == 0) return (enum breach_kind)k;
+  return 0;
+}
+
+static struct breach_registry *registry(breach_ctx *ctx)
+{
+  struct breach_registry **slot = breach_ctx_registry(ctx);
+  if (!*slot) {
+    *slot = breach_calloc(ctx, 1, sizeof **slot);
+    if (!*slot) return NULL;
+  }
+  struct breach_registry *reg = *slot;
+  if (!reg->ltdl_ready) {
+    if (lt_dlinit() != 0) {
+      BREACH_ERROR(ctx, BREACH_ERR_EXTERNAL, "libltdl: cannot initialise: %s",
+                   lt_dlerror());
+      return NULL;
+    }
+    reg->ltdl_ready = true;
+  }
+  return reg;
+}
+
+void breach_registry_free(struct breach_registry *reg)
+{
+  if (!reg) return;
+  for (size_t i = 0; i < reg->n; i++) {
+    if (reg->items[i].handle) lt_dlclose(reg->items[i].handle);
+    free(reg->items[i].path);
+  }
+  free(reg->items);
+  if (reg->ltdl_ready) lt_dlexit();
+  free(reg);
+}
+
+/* The method table checks every kind needs before the kernel calls it. */
+static int check_methods(breach_ctx *ctx, const struct breach_plugin *p,
+                         const char *path)
+{
+  const uint32_t *version = p->methods;
+  BREACH_CHECK(version && *version >= 1, ctx, BREACH_ERR_ABI,
+               "plugin '%s' (%s) has no method table", p->name, path);
+  switch (p->kind) {
+  case BREACH_KIND_RESISTANCE: {
+    const struct breach_resistance_methods *m = p->methods;
+    BREACH_CHECK(m->drop, ctx, BREACH_ERR_ABI,
+                 "resistance plugin '%s' (%s) has no drop method", p->name,
+                 path);
+    break;
+  }
+  case BREACH_KIND_MODULE: {
+    const struct breach_module_methods *m = p->methods;
+    BREACH_CHECK(m->create && m->advance, ctx, BREACH_ERR_ABI,
+                 "module plugin '%s' (%s) lacks create or advance", p->name,
+                 path);
+    break;
+  }
+  case BREACH_KIND_TRANSFER: {
+    const struct breach_transfer_methods *m = p->methods;
+    BREACH_CHECK(m->create && m->apply, ctx, BREACH_ERR_ABI,
+                 "transfer plugin '%s' (%s) lacks create or apply", p->name,
+                 path);
+    break;
+  }
+  default:
+    return BREACH_ERROR(ctx, BREACH_ERR_ABI,
+                        "plugin '%s' (%s) is of kind %d, which this kernel "
+                        "(ABI %u.%u) does not support", p->name, path,
+                        (int)p->kind, BREACH_ABI_MAJOR, BREACH_ABI_MINOR);
+  }
+  for (const struct breach_param *q = p->params; q && q->name; q++) {
+    size_t n = strlen(q->name);
+    bool deg = n > 4 && strcmp(q->name + n - 4, "_deg") == 0;
+    BREACH_CHECK((q->type == BREACH_PARAM_ANGLE) == deg, ctx, BREACH_ERR_ABI,
+                 "plugin '%s' (%s): parameter '%s': angles, and only angles, "
+                 "are named *_deg", p->name, path, q->name);
+  }
+  return BREACH_OK;
+}
+
+/* Open one file and check what it exports.  On success *out holds the
+ * handle and descriptor; the handle stays open. */
+static int open_plugin(breach_ctx *ctx, const char *path, lt_dlhandle *out,
+                       const struct breach_plugin **plugin)
+{
+  *out = NULL;
+  *plugin = NULL;
+  lt_dladvise advise;
+  if (lt_dladvise_init(&advise) || lt_dladvise_local(&advise))
+    return BREACH_ERROR(ctx, BREACH_ERR_EXTERNAL, "libltdl: %s", lt_dlerror());
+  lt_dlhandle h = lt_dlopenadvise(path, advise);
+  lt_dladvise_destroy(&advise);
+  if (!h)
+    return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "cannot load plugin '%s': %s",
+                        path, lt_dlerror());
+  typedef const struct breach_plugin *(*entry_fn)(void);
+  void *sym = lt_dlsym(h, BREACH_PLUGIN_SYMBOL);
+  entry_fn entry = NULL;
+  /* POSIX guarantees a data pointer from dlsym converts to a function
+   * pointer; ISO C does not, hence the copy. */
+  memcpy(&entry, &sym, sizeof entry);
+  if (!entry) {
+    lt_dlclose(h);
+    return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "'%s' is not a breach plugin: "
+                        "it exports no %s", path, BREACH_PLUGIN_SYMBOL);
+  }
+  const struct breach_plugin *p = entry();
+  int rc = BREACH_OK;
+  if (!p || !p->name)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "plugin '%s' returned no "
+                      "descriptor", path);
+  else if ((p->abi >> 16) != BREACH_ABI_MAJOR)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_ABI, "plugin '%s' (%s) was built for "
+                      "breach ABI %u.%u; this kernel has ABI %u.%u: rebuild "
+                      "it against this version", p->name, path, p->abi >> 16,
+                      p->abi & 0xffffu, BREACH_ABI_MAJOR, BREACH_ABI_MINOR);
+  else if ((p->abi & 0xffffu) > BREACH_ABI_MINOR)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_ABI, "plugin '%s' (%s) needs breach ABI "
+                      "%u.%u or newer; this kernel has ABI %u.%u", p->name,
+                      path, p->abi >> 16, p->abi & 0xffffu, BREACH_ABI_MAJOR,
+                      BREACH_ABI_MINOR);
+  else
+    rc = check_methods(ctx, p, path);
+  if (rc) {
+    lt_dlclose(h);
+    return rc;
+  }
+  *out = h;
+  *plugin = p;
+  return BREACH_OK;
+}
+
+static bool is_file(const char *path)
+{
+  struct stat st;
+  return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/* Names of the plugins of one kind found on the path, for suggestions. */
+static size_t kind_candidates(breach_ctx *ctx, const char *kind, char ***out)
+{
+  char **names = NULL;
+  size_t n = 0;
+  size_t klen = strlen(kind);
+  for (size_t i = 0; i < breach_ctx_plugin_path_count(ctx); i++) {
+    DIR *d = opendir(breach_ctx_plugin_path(ctx, i));
+    if (!d) continue;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+      size_t len = strlen(e->d_name), slen = strlen(PLUGIN_SUFFIX);
+      if (len <= klen + 1 + slen || strncmp(e->d_name, kind, klen) != 0 ||
+          e->d_name[klen] != '-' ||
+          strcmp(e->d_name + len - slen, PLUGIN_SUFFIX) != 0)
+        continue;
+      char **grown = realloc(names, (n + 1) * sizeof *names);
+      if (!grown) break;
+      names = grown;
+      names[n] = strndup(e->d_name + klen + 1, len - klen - 1 - slen);
+      if (names[n]) n++;
+    }
+    closedir(d);
+  }
+  *out = names;
+  return n;
+}
+
+static void search_path_text(breach_ctx *ctx, char *buf, size_t size)
+{
+  size_t used = 0;
+  buf[0] = '\0';
+  for (size_t i = 0; i < breach_ctx_plugin_path_count(ctx) && used < size; i++)
+    used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ":" : "",
+                             breach_ctx_plugin_path(ctx, i));
+  if (!breach_ctx_plugin_path_count(ctx)) snprintf(buf, size, "(empty path)");
+}
+
+int breach_registry_load(breach_ctx *ctx, enum breach_kind kind,
+                         const char *name, const struct breach_plugin **plugin)
+{
+  *plugin = NULL;
+  struct breach_registry *reg = registry(ctx);
+  if (!reg) return breach_error_code(ctx);
+  const char *kname = breach_kind_name(kind);
+  BREACH_CHECK(name && *name && !strchr(name, '/'), ctx, BREACH_ERR_INPUT,
+               "bad %s plugin name '%s'", kname, name ? name : "");
+  char file[512];
+  snprintf(file, sizeof file, BREACH_PLUGIN_FILE_FMT PLUGIN_SUFFIX, kname, name);
+
+  for (size_t i = 0; i < reg->n; i++) {
+    const struct breach_plugin *p = reg->items[i].plugin;
+    if (p && p->kind == kind && strcmp(p->name, name) == 0) {
+      *plugin = p;
+      return BREACH_OK;
+    }
+  }
+  for (size_t i = 0; i < breach_ctx_plugin_path_count(ctx); i++) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", breach_ctx_plugin_path(ctx, i), file);
+    if (!is_file(path)) continue;
+    lt_dlhandle h;
+    const struct breach_plugin *p;
+    BREACH_CALL(open_plugin(ctx, path, &h, &p));
+    if (p->kind != kind || strcmp(p->name, name) != 0) {
+      lt_dlclose(h);
+      return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "plugin file '%s' holds "
+                          "%s plugin '%s', not %s plugin '%s'", path,
+                          breach_kind_name(p->kind), p->name, kname, name);
+    }
+    if (reg->n == reg->cap) {
+      size_t cap = reg->cap ? 2 * reg->cap : 8;
+      struct loaded *items = breach_realloc(ctx, reg->items, cap, sizeof *items);
+      if (!items) {
+        lt_dlclose(h);
+        return BREACH_ERR_NOMEM;
+      }
+      reg->items = items;
+      reg->cap = cap;
+    }
+    reg->items[reg->n].handle = h;
+    reg->items[reg->n].plugin = p;
+    reg->items[reg->n].path = breach_strdup(ctx, path);
+    reg->n++;
+    breach_log(ctx, BREACH_LOG_DEBUG, "registry", "loaded %s plugin '%s' "
+               "%u.%u from %s", kname, name, p->version >> 16,
+               p->version & 0xffffu, path);
+    *plugin = p;
+    return BREACH_OK;
+  }
+
+  char paths[2048];
+  search_path_text(ctx, paths, sizeof paths);
+  char **names;
+  size_t n = kind_candidates(ctx, kname, &names);
+  const char *hint = breach_suggest(name, (const char *const *)names, n);
+  int rc;
+  if (hint)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "no %s plugin '%s' (did you mean "
+                      "'%s'?)", kname, name, hint);
+  else
+    rc = BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "no %s plugin '%s' (no %s found "
+                      "in %s; set BREACH_PLUGIN_PATH or plugins.path in the "
+                      "scene)", kname, name, file, paths);
+  for (size_t i = 0; i < n; i++) free(names[i]);
+  free(names);
+  return rc;
+}
+
+const char *breach_registry_path(breach_ctx *ctx,
+                                 const struct breach_plugin *plugin)
+{
+  struct breach_registry *reg = *breach_ctx_registry(ctx);
+  for (size_t i = 0; reg && i < reg->n; i++)
+    if (reg->items[i].plugin == plugin) return reg->items[i].path;
+  return NULL;
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+  return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+int breach_registry_scan(breach_ctx *ctx, breach_scan_fn fn, void *user)
+{
+  if (!registry(ctx)) return breach_error_code(ctx);
+  char **seen = NULL;
+  size_t n_seen = 0;
+  int rc = BREACH_OK;
+  for (size_t i = 0; i < breach_ctx_plugin_path_count(ctx) && !rc; i++) {
+    const char *dir = breach_ctx_plugin_path(ctx, i);
+    DIR *d = opendir(dir);
+    if (!d) continue;
+    char **files = NULL;
+    size_t n = 0;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+      size_t len = strlen(e->d_name), slen = strlen(PLUGIN_SUFFIX);
+      if (len <= slen || strcmp(e->d_name + len - slen, PLUGIN_SUFFIX) != 0 ||
+          !strchr(e->d_name, '-'))
+        continue;
+      char **grown = realloc(files, (n + 1) * sizeof *files);
+      if (!grown || !(grown[n] = strdup(e->d_name))) {
+        free(grown ? grown : files);
+        files = NULL;
+        n = 0;
+        rc = BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "out of memory");
+        break;
+      }
+      files = grown;
+      n++;
+    }
+    closedir(d);
+    qsort(files, n, sizeof *files, cmp_str);
+    for (size_t k = 0; k < n; k++) {
+      bool shadowed = false;
+      for (size_t s = 0; s < n_seen; s++)
+        if (strcmp(seen[s], files[k]) == 0) shadowed = true;
+      if (!shadowed && !rc) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s", dir, files[k]);
+        struct breach_plugin_entry entry = {.path = path};
+        lt_dlhandle h;
+        const struct breach_plugin *p;
+        if (open_plugin(ctx, path, &h, &p) == 0) {
+          entry.plugin = p;
+          fn(user, &entry);
+          lt_dlclose(h);
+        } else {
+          entry.error = breach_error_message(ctx);
+          fn(user, &entry);
+          breach_error_clear(ctx);
+        }
+        char **grown = realloc(seen, (n_seen + 1) * sizeof *seen);
+        if (grown) {
+          seen = grown;
+          seen[n_seen++] = files[k];
+          files[k] = NULL;
+        }
+      }
+      free(files[k]);
+    }
+    free(files);
+  }
+  for (size_t s = 0; s < n_seen; s++) free(seen[s]);
+  free(seen);
+  return rc;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Instances */
+
+static int make_instance(void *user, enum breach_kind kind,
+                         const breach_snode *node, struct breach_instance **inst)
+{
+  return breach_instance_create(user, kind, node, inst);
+}
+
+int breach_instance_create_from(breach_ctx *ctx,
+                                const struct breach_plugin *plugin,
+                                const breach_snode *params, const char *owner,
+                                struct breach_instance **out)
+{
+  *out = NULL;
+  struct breach_instance *inst = breach_calloc(ctx, 1, sizeof *inst);
+  if (!inst) return BREACH_ERR_NOMEM;
+  inst->plugin = plugin;
+  inst->ctx = ctx;
+  breach_params *p = NULL;
+  int rc = breach_params_create(ctx, plugin->params, params, owner,
+                                make_instance, ctx, &p);
+  inst->params = p;
+  size_t state_size = 0;
+  if (!rc) {
+    if (plugin->kind == BREACH_KIND_RESISTANCE)
+      state_size = ((const struct breach_resistance_methods *)plugin->methods)->state_size;
+    else if (plugin->kind == BREACH_KIND_MODULE)
+      state_size = ((const struct breach_module_methods *)plugin->methods)->state_size;
+    else if (plugin->kind == BREACH_KIND_TRANSFER)
+      state_size = ((const struct breach_transfer_methods *)plugin->methods)->state_size;
+    inst->state = breach_calloc(ctx, 1, state_size ? state_size : 1);
+    if (!inst->state) rc = BREACH_ERR_NOMEM;
+  }
+  if (!rc && plugin->kind == BREACH_KIND_RESISTANCE) {
+    const struct breach_resistance_methods *m = plugin->methods;
+    if (m->init) {
+      rc = m->init(inst->state, inst->params, ctx);
+      if (rc && !breach_error_code(ctx))
+        BREACH_ERROR(ctx, rc, "%s: initialisation failed (%s)", owner,
+                     breach_status_text(rc));
+      if (rc && m->destroy) m->destroy(inst->state);
+    }
+  }
+  if (rc) {
+    breach_params_destroy(&p, breach_instance_destroy);
+    free(inst->state);
+    free(inst);
+    return rc;
+  }
+  *out = inst;
+  return BREACH_OK;
+}
+
+int breach_instance_create(breach_ctx *ctx, enum breach_kind kind,
+                           const breach_snode *node,
+                           struct breach_instance **inst)
+{
+  *inst = NULL;
+  const char *kname = breach_kind_name(kind);
+  const breach_snode *name_node = node;
+  const breach_snode *params = NULL;
+  if (breach_snode_kind(node) == BREACH_SNODE_MAP) {
+    const char *key = (kind == BREACH_KIND_RESISTANCE ||
+                       kind == BREACH_KIND_CONSTITUTIVE) ? "law" : "plugin";
+    name_node = breach_snode_get(node, key);
+    BREACH_CHECK(name_node, ctx, BREACH_ERR_INPUT, "%s: a %s is written as a "
+                 "name or as a map with '%s: <name>' and its parameters",
+                 breach_snode_where(node), kname, key);
+    params = node;
+  }
+  const char *name = breach_snode_text(name_node);
+  BREACH_CHECK(name && *name, ctx, BREACH_ERR_INPUT, "%s: expected the name "
+               "of a %s plugin", breach_snode_where(name_node), kname);
+  const struct breach_plugin *plugin;
+  int rc = breach_registry_load(ctx, kind, name, &plugin);
+  if (rc) {
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", breach_error_message(ctx));
+    return BREACH_ERROR(ctx, rc, "%s: %s", breach_snode_where(name_node), msg);
+  }
+  return breach_instance_create_from(ctx, plugin, params, name, inst);
+}
+
+void breach_instance_destroy(struct breach_instance **pinst)
+{
+  struct breach_instance *inst = *pinst;
+  if (!inst) return;
+  const struct breach_plugin *p = inst->plugin;
+  if (p->kind == BREACH_KIND_RESISTANCE) {
+    const struct breach_resistance_methods *m = p->methods;
+    if (m->destroy) m->destroy(inst->state);
+  }
+  breach_params *params = (breach_params *)inst->params;
+  breach_params_destroy(&params, breach_instance_destroy);
+  free(inst->state);
+  free(inst);
+  *pinst = NULL;
+}

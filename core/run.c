@@ -1,3 +1,600 @@
-/* placeholder: filled in as the kernel is written */
-#include <breach/plugin.h>
-typedef int breach_placeholder_run_;
+/* Setting up a run from a scene: plugins, mesh, fields, modules, transfers,
+ * output.  Everything a scene asks for is checked here, before the first
+ * step, so that a run either starts with a valid setup or stops with one
+ * line saying where the scene is wrong. */
+#include "run.h"
+
+#include <errno.h>
+#include <libgen.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "ctx.h"
+#include "fields.h"
+#include "mesh.h"
+#include "output.h"
+#include "registry.h"
+
+/* The scene format this kernel reads (`breach: 1` at the top of a scene). */
+#define SCENE_FORMAT_VERSION 1
+
+/* A step this much smaller than the largest allowed one means the solver
+ * cannot advance: stop rather than crawl (default of time.dt_min). */
+#define DT_MIN_FRACTION 1e-6
+
+static const char *const top_keys[] = {
+  "breach", "title", "description", "plugins", "mesh", "time", "modules",
+  "transfers", "output", "checkpoint", NULL};
+
+static const struct breach_param time_schema[] = {
+  {"start", BREACH_PARAM_DOUBLE, "s", "0", 0, 0, 0, NULL, 0,
+   "simulated time at the start"},
+  {"end", BREACH_PARAM_DOUBLE, "s", NULL, 0, 0, 0, NULL, 0,
+   "simulated time at which the run stops"},
+  {"dt_max", BREACH_PARAM_DOUBLE, "s", NULL, 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "largest time step"},
+  {"dt_initial", BREACH_PARAM_DOUBLE, "s", "0", 0, INFINITY, 0, NULL, 0,
+   "first time step (0: dt_max); modules may ask for less"},
+  {"dt_min", BREACH_PARAM_DOUBLE, "s", "0", 0, INFINITY, 0, NULL, 0,
+   "the run fails when a step must shrink below this (0: 1e-6 dt_max)"},
+  {"growth", BREACH_PARAM_DOUBLE, "1", "1.2", 1, INFINITY, 0, NULL, 0,
+   "largest ratio of a step to the previous one (1.2 as in the reference "
+   "solver)"},
+  {"reduction", BREACH_PARAM_DOUBLE, "1", "0.3", 0, 1,
+   BREACH_PARAM_MIN_EXCLUSIVE | BREACH_PARAM_MAX_EXCLUSIVE, NULL, 0,
+   "factor applied to a rejected step before retrying (0.3 as in the "
+   "reference solver)"},
+  {"max_retries", BREACH_PARAM_INT, NULL, "10", 0, 1000, 0, NULL, 0,
+   "rejections of one step before the run fails"},
+  {"max_subcycle", BREACH_PARAM_INT, NULL, "100", 1, 1000000, 0, NULL, 0,
+   "largest number of steps an automatically sub-cycled module skips"},
+  BREACH_PARAM_END,
+};
+
+static const struct breach_param checkpoint_schema[] = {
+  {"every", BREACH_PARAM_DOUBLE, "s", "0", 0, INFINITY, 0, NULL, 0,
+   "simulated time between checkpoints (0: none)"},
+  {"wall", BREACH_PARAM_DOUBLE, "s", "0", 0, INFINITY, 0, NULL, 0,
+   "wall-clock time between checkpoints (0: none)"},
+  {"file", BREACH_PARAM_STRING, NULL, "checkpoint.h5", 0, 0, 0, NULL, 0,
+   "checkpoint file name inside the output directory"},
+  BREACH_PARAM_END,
+};
+
+static const char *const module_keys[] = {"name", "plugin", "subcycle",
+                                          "params", NULL};
+static const char *const transfer_keys[] = {"name", "plugin", "after",
+                                            "params", NULL};
+static const char *const plugins_keys[] = {"path", NULL};
+
+/* 64-bit FNV-1a of the scene text: a restart warns when the scene changed. */
+static uint64_t hash_file(const char *path)
+{
+  const uint64_t fnv_offset = 14695981039346656037ull, fnv_prime = 1099511628211ull;
+  uint64_t h = fnv_offset;
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  int c;
+  while ((c = getc(f)) != EOF) h = (h ^ (uint64_t)(unsigned char)c) * fnv_prime;
+  fclose(f);
+  return h;
+}
+
+static char *join_path(breach_ctx *ctx, const char *dir, const char *rel)
+{
+  if (rel[0] == '/' || !dir || !*dir || strcmp(dir, ".") == 0)
+    return breach_strdup(ctx, rel);
+  size_t n = strlen(dir) + strlen(rel) + 2;
+  char *p = breach_calloc(ctx, n, 1);
+  if (p) snprintf(p, n, "%s/%s", dir, rel);
+  return p;
+}
+
+static int read_plugin_paths(breach_run *run, const breach_snode *node)
+{
+  breach_ctx *ctx = run->ctx;
+  BREACH_CALL(breach_snode_check_keys(ctx, node, plugins_keys, "plugins"));
+  const breach_snode *path = breach_snode_get(node, "path");
+  if (!path) return BREACH_OK;
+  if (breach_snode_kind(path) == BREACH_SNODE_SCALAR) {
+    char *dir = join_path(ctx, breach_scene_dir(run->scene), breach_snode_text(path));
+    if (!dir) return BREACH_ERR_NOMEM;
+    int rc = breach_ctx_insert_plugin_path(ctx, 0, dir);
+    free(dir);
+    return rc;
+  }
+  BREACH_CHECK(breach_snode_kind(path) == BREACH_SNODE_SEQ, ctx, BREACH_ERR_INPUT,
+               "%s: plugins.path is a directory or a list of directories",
+               breach_snode_where(path));
+  for (size_t i = 0; i < breach_snode_size(path); i++) {
+    const breach_snode *d = breach_snode_at(path, i);
+    BREACH_CHECK(breach_snode_text(d), ctx, BREACH_ERR_INPUT,
+                 "%s: expected a directory", breach_snode_where(d));
+    char *dir = join_path(ctx, breach_scene_dir(run->scene), breach_snode_text(d));
+    if (!dir) return BREACH_ERR_NOMEM;
+    int rc = breach_ctx_insert_plugin_path(ctx, i, dir);
+    free(dir);
+    BREACH_CALL(rc);
+  }
+  return BREACH_OK;
+}
+
+static int read_time(breach_run *run, const breach_snode *node)
+{
+  breach_ctx *ctx = run->ctx;
+  BREACH_CHECK(node, ctx, BREACH_ERR_INPUT, "%s: the scene has no 'time' "
+               "section (time.end and time.dt_max are required)",
+               breach_snode_where(breach_scene_root(run->scene)));
+  BREACH_CALL(breach_params_create(ctx, time_schema, node, "time", NULL, NULL,
+                                   &run->time_params));
+  const breach_params *p = run->time_params;
+  run->t_start = breach_param_double(p, "start");
+  run->t_end = breach_param_double(p, "end");
+  run->dt_max = breach_param_double(p, "dt_max");
+  run->dt_initial = breach_param_double(p, "dt_initial");
+  run->dt_min = breach_param_double(p, "dt_min");
+  run->growth = breach_param_double(p, "growth");
+  run->reduction = breach_param_double(p, "reduction");
+  run->max_retries = breach_param_int(p, "max_retries");
+  run->max_subcycle = (int)breach_param_int(p, "max_subcycle");
+  BREACH_CHECK(run->t_end > run->t_start, ctx, BREACH_ERR_INPUT,
+               "%s: time.end = %g s must be after time.start = %g s",
+               breach_snode_where(breach_param_node(p, "end")), run->t_end,
+               run->t_start);
+  if (run->dt_initial <= 0 || run->dt_initial > run->dt_max)
+    run->dt_initial = run->dt_max;
+  if (run->dt_min <= 0) run->dt_min = DT_MIN_FRACTION * run->dt_max;
+  BREACH_CHECK(run->dt_min < run->dt_max, ctx, BREACH_ERR_INPUT,
+               "%s: time.dt_min = %g s must be below time.dt_max = %g s",
+               breach_snode_where(breach_param_node(p, "dt_min")), run->dt_min,
+               run->dt_max);
+  return BREACH_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* output.every and output.times belong to the scheduler; the output code
+ * validates the rest of the section. */
+static int read_output_times(breach_run *run, const breach_snode *node)
+{
+  breach_ctx *ctx = run->ctx;
+  if (!node) return BREACH_OK;
+  const breach_snode *every = breach_snode_get(node, "every");
+  if (every) {
+    BREACH_CALL(breach_snode_double(ctx, every, "s", &run->out_every));
+    BREACH_CHECK(run->out_every > 0, ctx, BREACH_ERR_INPUT,
+                 "%s: output.every must be positive", breach_snode_where(every));
+  }
+  const breach_snode *times = breach_snode_get(node, "times");
+  if (times) {
+    size_t n = breach_snode_size(times);
+    BREACH_CHECK(breach_snode_kind(times) == BREACH_SNODE_SEQ, ctx,
+                 BREACH_ERR_INPUT, "%s: output.times is a list of times",
+                 breach_snode_where(times));
+    run->out_times = breach_calloc(ctx, n, sizeof(double));
+    if (!run->out_times) return BREACH_ERR_NOMEM;
+    size_t len = 0;
+    BREACH_CALL(breach_snode_doubles(ctx, times, "s", run->out_times, n, &len));
+    run->n_out_times = len;
+    qsort(run->out_times, len, sizeof(double), cmp_double);
+  }
+  return BREACH_OK;
+}
+
+static int read_checkpoint(breach_run *run, const breach_snode *node)
+{
+  breach_ctx *ctx = run->ctx;
+  BREACH_CALL(breach_params_create(ctx, checkpoint_schema, node, "checkpoint",
+                                   NULL, NULL, &run->ckpt_params));
+  run->ckpt_every = breach_param_double(run->ckpt_params, "every");
+  run->ckpt_wall = breach_param_double(run->ckpt_params, "wall");
+  const char *file = breach_param_string(run->ckpt_params, "file");
+  BREACH_CHECK(file && *file && !strchr(file, '/'), ctx, BREACH_ERR_INPUT,
+               "%s: checkpoint.file is a file name inside the output directory",
+               breach_snode_where(breach_param_node(run->ckpt_params, "file")));
+  run->ckpt_path = join_path(ctx, run->output_dir, file);
+  return run->ckpt_path ? BREACH_OK : BREACH_ERR_NOMEM;
+}
+
+static void fill_env(breach_run *run, struct breach_env *env, const char *name,
+                     const breach_params *params, const breach_snode *node)
+{
+  env->version = BREACH_ENV_VERSION;
+  env->ctx = run->ctx;
+  env->name = name;
+  env->mesh = run->mesh;
+  env->fields = run->fields;
+  env->params = params;
+  env->node = node;
+  env->output = NULL;       /* set once the output exists */
+  env->output_dir = run->output_dir;
+}
+
+/* Name, plugin and parameters of a module or transfer entry. */
+static int read_entry(breach_run *run, const breach_snode *node,
+                      enum breach_kind kind, const char *const *keys,
+                      const char *section, char **name,
+                      struct breach_instance **inst)
+{
+  breach_ctx *ctx = run->ctx;
+  BREACH_CHECK(breach_snode_kind(node) == BREACH_SNODE_MAP, ctx, BREACH_ERR_INPUT,
+               "%s: each entry of %s is a map with 'plugin' and 'params'",
+               breach_snode_where(node), section);
+  BREACH_CALL(breach_snode_check_keys(ctx, node, keys, section));
+  const breach_snode *plugin_node = breach_snode_get(node, "plugin");
+  BREACH_CHECK(plugin_node && breach_snode_text(plugin_node), ctx,
+               BREACH_ERR_INPUT, "%s: %s entry without 'plugin'",
+               breach_snode_where(node), section);
+  const breach_snode *name_node = breach_snode_get(node, "name");
+  const char *text = name_node ? breach_snode_text(name_node)
+                               : breach_snode_text(plugin_node);
+  BREACH_CHECK(text && *text, ctx, BREACH_ERR_INPUT, "%s: expected a name",
+               breach_snode_where(name_node ? name_node : plugin_node));
+  for (size_t i = 0; i < run->n_modules; i++)
+    BREACH_CHECK(strcmp(run->modules[i].name, text) != 0, ctx, BREACH_ERR_INPUT,
+                 "%s: a module named '%s' already exists (give each a "
+                 "distinct 'name')", breach_snode_where(node), text);
+  for (size_t i = 0; i < run->n_transfers; i++)
+    BREACH_CHECK(strcmp(run->transfers[i].name, text) != 0, ctx,
+                 BREACH_ERR_INPUT, "%s: a transfer named '%s' already exists",
+                 breach_snode_where(node), text);
+  *name = breach_strdup(ctx, text);
+  if (!*name) return BREACH_ERR_NOMEM;
+
+  const struct breach_plugin *plugin;
+  int rc = breach_registry_load(ctx, kind, breach_snode_text(plugin_node), &plugin);
+  if (rc) {
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", breach_error_message(ctx));
+    return BREACH_ERROR(ctx, rc, "%s: %s", breach_snode_where(plugin_node), msg);
+  }
+  const breach_snode *params = breach_snode_get(node, "params");
+  return breach_instance_create_from(ctx, plugin, params, *name, inst);
+}
+
+static int create_modules(breach_run *run, const breach_snode *node)
+{
+  breach_ctx *ctx = run->ctx;
+  BREACH_CHECK(node && breach_snode_kind(node) == BREACH_SNODE_SEQ &&
+               breach_snode_size(node) > 0, ctx, BREACH_ERR_INPUT,
+               "%s: the scene needs a 'modules' list with at least one module",
+               breach_snode_where(node ? node : breach_scene_root(run->scene)));
+  size_t n = breach_snode_size(node);
+  run->modules = breach_calloc(ctx, n, sizeof *run->modules);
+  if (!run->modules) return BREACH_ERR_NOMEM;
+  for (size_t i = 0; i < n; i++) {
+    const breach_snode *entry = breach_snode_at(node, i);
+    struct run_module *mod = &run->modules[i];
+    char *name = NULL;
+    struct breach_instance *inst = NULL;
+    int rc = read_entry(run, entry, BREACH_KIND_MODULE, module_keys, "modules",
+                        &name, &inst);
+    mod->name = name;
+    mod->inst = inst;
+    run->n_modules++;
+    if (rc) return rc;
+    mod->m = inst->plugin->methods;
+    mod->subcycle = 1;
+    const breach_snode *sub = breach_snode_get(entry, "subcycle");
+    if (sub) {
+      const char *text = breach_snode_text(sub);
+      long k = 0;
+      if (text && strcmp(text, "auto") == 0) {
+        mod->subcycle = 0;
+      } else {
+        BREACH_CALL(breach_snode_int(ctx, sub, &k));
+        BREACH_CHECK(k >= 1 && k <= run->max_subcycle, ctx, BREACH_ERR_INPUT,
+                     "%s: subcycle is 'auto' or a step count in [1, %d], got "
+                     "%ld", breach_snode_where(sub), run->max_subcycle, k);
+        mod->subcycle = (int)k;
+      }
+    }
+    mod->k = mod->subcycle ? mod->subcycle : 1;
+    char timer[96];
+    snprintf(timer, sizeof timer, "module/%s", mod->name);
+    mod->timer = breach_timer_get(ctx, timer);
+    fill_env(run, &mod->env, mod->name, inst->params, entry);
+    rc = mod->m->create(inst->state, &mod->env);
+    if (rc) {
+      if (!breach_error_code(ctx))
+        BREACH_ERROR(ctx, rc, "module '%s': create failed (%s)", mod->name,
+                     breach_status_text(rc));
+      return rc < 0 ? rc : BREACH_ERR_PLUGIN;
+    }
+  }
+  return BREACH_OK;
+}
+
+static int create_transfers(breach_run *run, const breach_snode *node)
+{
+  breach_ctx *ctx = run->ctx;
+  if (!node) return BREACH_OK;
+  BREACH_CHECK(breach_snode_kind(node) == BREACH_SNODE_SEQ, ctx, BREACH_ERR_INPUT,
+               "%s: 'transfers' is a list", breach_snode_where(node));
+  size_t n = breach_snode_size(node);
+  run->transfers = breach_calloc(ctx, n ? n : 1, sizeof *run->transfers);
+  if (!run->transfers) return BREACH_ERR_NOMEM;
+  for (size_t i = 0; i < n; i++) {
+    const breach_snode *entry = breach_snode_at(node, i);
+    struct run_transfer *tr = &run->transfers[i];
+    char *name = NULL;
+    struct breach_instance *inst = NULL;
+    int rc = read_entry(run, entry, BREACH_KIND_TRANSFER, transfer_keys,
+                        "transfers", &name, &inst);
+    tr->name = name;
+    tr->inst = inst;
+    run->n_transfers++;
+    if (rc) return rc;
+    tr->m = inst->plugin->methods;
+    tr->after = (int)run->n_modules - 1;
+    const breach_snode *after = breach_snode_get(entry, "after");
+    if (after) {
+      const char *text = breach_snode_text(after);
+      int found = -1;
+      const char *names[64];
+      size_t n_names = 0;
+      for (size_t k = 0; k < run->n_modules; k++) {
+        if (text && strcmp(text, run->modules[k].name) == 0) found = (int)k;
+        if (n_names < 64) names[n_names++] = run->modules[k].name;
+      }
+      if (found < 0) {
+        const char *hint = text ? breach_suggest(text, names, n_names) : NULL;
+        return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: transfer '%s' runs "
+                            "after module '%s', which the scene does not "
+                            "have%s%s%s", breach_snode_where(after), tr->name,
+                            text ? text : "", hint ? " (did you mean '" : "",
+                            hint ? hint : "", hint ? "'?)" : "");
+      }
+      tr->after = found;
+    }
+    char timer[96];
+    snprintf(timer, sizeof timer, "transfer/%s", tr->name);
+    tr->timer = breach_timer_get(ctx, timer);
+    fill_env(run, &tr->env, tr->name, inst->params, entry);
+    rc = tr->m->create(inst->state, &tr->env);
+    if (rc) {
+      if (!breach_error_code(ctx))
+        BREACH_ERROR(ctx, rc, "transfer '%s': create failed (%s)", tr->name,
+                     breach_status_text(rc));
+      return rc < 0 ? rc : BREACH_ERR_PLUGIN;
+    }
+  }
+  return BREACH_OK;
+}
+
+static int choose_output_dir(breach_run *run, const struct breach_run_options *o,
+                             const breach_snode *output)
+{
+  breach_ctx *ctx = run->ctx;
+  if (o->output_dir) {
+    run->output_dir = breach_strdup(ctx, o->output_dir);
+  } else if (output && breach_snode_get(output, "dir")) {
+    const breach_snode *d = breach_snode_get(output, "dir");
+    BREACH_CHECK(breach_snode_text(d) && *breach_snode_text(d), ctx,
+                 BREACH_ERR_INPUT, "%s: output.dir is a directory",
+                 breach_snode_where(d));
+    run->output_dir = breach_strdup(ctx, breach_snode_text(d));
+  } else {
+    /* out/<scene name>: the scene's file name without .yaml, or its
+     * directory's name for scene.yaml */
+    char *copy = breach_strdup(ctx, run->scene_path);
+    if (!copy) return BREACH_ERR_NOMEM;
+    char *base = basename(copy);
+    char *dot = strrchr(base, '.');
+    if (dot) *dot = '\0';
+    char name[256];
+    snprintf(name, sizeof name, "%s", base);
+    if (strcmp(name, "scene") == 0) {
+      char *copy2 = breach_strdup(ctx, run->scene_path);
+      if (copy2) {
+        snprintf(name, sizeof name, "%s", basename(dirname(copy2)));
+        free(copy2);
+      }
+    }
+    free(copy);
+    size_t n = strlen(name) + 8;
+    run->output_dir = breach_calloc(ctx, n, 1);
+    if (run->output_dir) snprintf(run->output_dir, n, "out/%s", name);
+  }
+  return run->output_dir ? BREACH_OK : BREACH_ERR_NOMEM;
+}
+
+static int init_modules(breach_run *run)
+{
+  breach_ctx *ctx = run->ctx;
+  for (size_t i = 0; i < run->n_modules; i++) {
+    struct run_module *mod = &run->modules[i];
+    mod->env.output = run->out;
+    mod->t_last = run->t_start;
+    if (mod->m->init) {
+      int rc = mod->m->init(mod->inst->state, run->t_start);
+      if (rc) {
+        if (!breach_error_code(ctx))
+          BREACH_ERROR(ctx, rc, "module '%s': init failed (%s)", mod->name,
+                       breach_status_text(rc));
+        return rc < 0 ? rc : BREACH_ERR_PLUGIN;
+      }
+    }
+  }
+  for (size_t i = 0; i < run->n_transfers; i++) {
+    struct run_transfer *tr = &run->transfers[i];
+    tr->env.output = run->out;
+    if (tr->m->init) {
+      int rc = tr->m->init(tr->inst->state);
+      if (rc) {
+        if (!breach_error_code(ctx))
+          BREACH_ERROR(ctx, rc, "transfer '%s': init failed (%s)", tr->name,
+                       breach_status_text(rc));
+        return rc < 0 ? rc : BREACH_ERR_PLUGIN;
+      }
+    }
+  }
+  return BREACH_OK;
+}
+
+static int open_run(breach_run *run, const char *scene_path,
+                    const struct breach_run_options *o)
+{
+  breach_ctx *ctx = run->ctx;
+  run->scene_path = breach_strdup(ctx, scene_path);
+  if (!run->scene_path) return BREACH_ERR_NOMEM;
+  run->progress = o->progress;
+  BREACH_CALL(breach_scene_load(ctx, scene_path, &run->scene));
+  run->scene_hash = hash_file(scene_path);
+  const breach_snode *root = breach_scene_root(run->scene);
+  BREACH_CHECK(breach_snode_kind(root) == BREACH_SNODE_MAP, ctx, BREACH_ERR_INPUT,
+               "%s: a scene is a map of sections (mesh, time, modules, ...)",
+               breach_snode_where(root));
+  BREACH_CALL(breach_snode_check_keys(ctx, root, top_keys, "the scene"));
+  const breach_snode *format = breach_snode_get(root, "breach");
+  if (format) {
+    long v = 0;
+    BREACH_CALL(breach_snode_int(ctx, format, &v));
+    BREACH_CHECK(v == SCENE_FORMAT_VERSION, ctx, BREACH_ERR_INPUT,
+                 "%s: scene format %ld is not supported (this breach reads "
+                 "format %d)", breach_snode_where(format), v,
+                 SCENE_FORMAT_VERSION);
+  }
+  breach_snode_get(root, "title");
+  breach_snode_get(root, "description");
+  const breach_snode *plugins = breach_snode_get(root, "plugins");
+  if (plugins) BREACH_CALL(read_plugin_paths(run, plugins));
+
+  const breach_snode *output = breach_snode_get(root, "output");
+  BREACH_CALL(choose_output_dir(run, o, output));
+  BREACH_CALL(read_time(run, breach_snode_get(root, "time")));
+  BREACH_CALL(read_output_times(run, output));
+  BREACH_CALL(read_checkpoint(run, breach_snode_get(root, "checkpoint")));
+
+  const breach_snode *mesh = breach_snode_get(root, "mesh");
+  BREACH_CHECK(mesh, ctx, BREACH_ERR_INPUT, "%s: the scene has no 'mesh' "
+               "section", breach_snode_where(root));
+  breach_timer *t_mesh = breach_timer_get(ctx, "setup/mesh");
+  breach_timer_start(t_mesh);
+  BREACH_CALL(breach_mesh_from_scene(ctx, mesh, breach_scene_dir(run->scene),
+                                     &run->mesh));
+  breach_timer_stop(t_mesh);
+  breach_mesh_report(ctx, run->mesh);
+
+  BREACH_CALL(breach_fields_create(ctx, &run->fields));
+  BREACH_CALL(create_modules(run, breach_snode_get(root, "modules")));
+  BREACH_CALL(create_transfers(run, breach_snode_get(root, "transfers")));
+  BREACH_CALL(breach_fields_allocate(run->fields, run->mesh->n_nodes,
+                                     run->mesh->n_elems, run->mesh->dim));
+
+  /* The output section is checked in full even when only checking, in a
+   * scratch directory, so `breach check` finds a bad probe too. */
+  char scratch[64] = "";
+  const char *dir = run->output_dir;
+  if (o->check_only) {
+    snprintf(scratch, sizeof scratch, "/tmp/breach-check-XXXXXX");
+    BREACH_CHECK(mkdtemp(scratch), ctx, BREACH_ERR_IO, "cannot create a "
+                 "scratch directory: %s", strerror(errno));
+    dir = scratch;
+  }
+  int rc;
+  if (o->restart && !o->check_only) {
+    double t_restart = 0;
+    rc = breach_run_checkpoint_time(ctx, o->restart, &t_restart);
+    if (!rc)
+      rc = breach_output_reopen(ctx, dir, run->mesh, run->fields, output,
+                                t_restart, &run->out);
+  } else {
+    rc = breach_output_create(ctx, dir, run->mesh, run->fields, output,
+                              o->overwrite, &run->out);
+  }
+  if (!rc) rc = init_modules(run);
+  if (!rc) rc = breach_scene_check_unused(ctx, run->scene);
+  if (o->check_only) {
+    breach_output_destroy(&run->out);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", scratch);
+    if (system(cmd) != 0)
+      breach_log(ctx, BREACH_LOG_WARN, "run", "cannot remove %s", scratch);
+    return rc;
+  }
+  BREACH_CALL(rc);
+  run->clock.t = run->t_start;
+  if (o->restart) BREACH_CALL(breach_run_restore(run, o->restart));
+  return BREACH_OK;
+}
+
+int breach_run_open(breach_ctx *ctx, const char *scene_path,
+                    const struct breach_run_options *options,
+                    breach_run **out)
+{
+  *out = NULL;
+  struct breach_run_options defaults = {.version = BREACH_RUN_OPTIONS_VERSION};
+  const struct breach_run_options *o = options ? options : &defaults;
+  BREACH_CHECK(o->version >= 1, ctx, BREACH_ERR_ARG, "run options without a "
+               "version");
+  breach_run *run = breach_calloc(ctx, 1, sizeof *run);
+  if (!run) return BREACH_ERR_NOMEM;
+  run->ctx = ctx;
+  int rc = open_run(run, scene_path, o);
+  if (rc) {
+    /* keep the message: destroying may log */
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", breach_error_message(ctx));
+    int code = breach_error_code(ctx) ? breach_error_code(ctx) : rc;
+    breach_run_destroy(&run);
+    if (!msg[0]) snprintf(msg, sizeof msg, "%s", breach_status_text(rc));
+    breach_error_set(ctx, code, __FILE__, __LINE__, __func__, "%s", msg);
+    return rc < 0 ? rc : BREACH_ERR_PLUGIN;
+  }
+  if (o->check_only) {
+    breach_run_destroy(&run);
+    return BREACH_OK;
+  }
+  *out = run;
+  return BREACH_OK;
+}
+
+void breach_run_destroy(breach_run **prun)
+{
+  breach_run *run = *prun;
+  if (!run) return;
+  for (size_t i = 0; i < run->n_transfers; i++) {
+    struct run_transfer *tr = &run->transfers[i];
+    if (tr->inst && tr->m && tr->m->destroy) tr->m->destroy(tr->inst->state);
+    breach_instance_destroy(&tr->inst);
+    free(tr->name);
+  }
+  free(run->transfers);
+  for (size_t i = 0; i < run->n_modules; i++) {
+    struct run_module *mod = &run->modules[i];
+    if (mod->inst && mod->m && mod->m->destroy) mod->m->destroy(mod->inst->state);
+    breach_instance_destroy(&mod->inst);
+    free(mod->name);
+  }
+  free(run->modules);
+  breach_output_destroy(&run->out);
+  breach_fields_destroy(&run->fields);
+  breach_mesh_destroy(&run->mesh);
+  breach_params_destroy(&run->time_params, NULL);
+  breach_params_destroy(&run->ckpt_params, NULL);
+  breach_scene_destroy(&run->scene);
+  free(run->out_times);
+  free(run->ckpt_path);
+  free(run->output_dir);
+  free(run->scene_path);
+  free(run);
+  *prun = NULL;
+}
+
+const struct breach_param *breach_run_time_schema(void) { return time_schema; }
+const struct breach_param *breach_run_checkpoint_schema(void)
+{
+  return checkpoint_schema;
+}
+
+double breach_run_time(const breach_run *run) { return run->clock.t; }
+long breach_run_steps(const breach_run *run) { return run->clock.steps; }
+void breach_run_interrupt(breach_run *run) { run->interrupted = 1; }

@@ -1,3 +1,173 @@
-/* placeholder */
+/* test-decay: a module that exercises the scheduler end to end.
+ *
+ * It advances du/dt = -rate u on a nodal field with the exact update
+ * u <- u exp(-rate dt), so the state at time t is u0 exp(-rate (t - t0))
+ * whatever steps were taken, rejected or retried: any state the scheduler
+ * fails to restore shows in the result.  On demand it rejects steps, writes a
+ * NaN, or fails, to prove the scheduler's retry and error paths.
+ * It is built into the build tree only and never installed.
+ */
 #include <breach/plugin.h>
-typedef int breach_placeholder_;
+
+#include <math.h>
+#include <string.h>
+
+struct decay {
+  const struct breach_env *env;
+  breach_field *u;        /* the decaying field */
+  breach_field *rate_out; /* optional: a field other modules may read */
+  double rate;            /* [1/s] */
+  double u0;              /* [1] initial value at x = 0 */
+  double slope;           /* [1/m] initial value grows as u0 (1 + slope x) */
+  double max_dt;          /* [s] stable step this module reports */
+  double reject_above;    /* [s] steps longer than this are rejected */
+  double nan_at;          /* [s] the first step crossing it writes a NaN */
+  double fail_at;         /* [s] a step crossing it fails fatally */
+  bool nan_every_time;    /* write the NaN on every attempt, not only once */
+  long advances;          /* attempted advances, kept across checkpoints */
+  long accepted;
+  bool nan_done;
+};
+
+static const struct breach_param decay_params[] = {
+  {"rate", BREACH_PARAM_DOUBLE, "1/s", "1.0", 0, INFINITY, 0, NULL, 0,
+   "decay rate of du/dt = -rate u"},
+  {"initial", BREACH_PARAM_DOUBLE, "1", "1.0", 0, 0, 0, NULL, 0,
+   "value at x = 0 at the start time"},
+  {"slope", BREACH_PARAM_DOUBLE, "1/m", "0.0", 0, 0, 0, NULL, 0,
+   "initial value grows linearly in x: initial (1 + slope x)"},
+  {"max_dt", BREACH_PARAM_DOUBLE, "s", "inf", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "largest step this module accepts"},
+  {"reject_above", BREACH_PARAM_DOUBLE, "s", "inf", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "reject (retry smaller) any step longer than this"},
+  {"nan_at", BREACH_PARAM_DOUBLE, "s", "inf", 0, 0, 0, NULL, 0,
+   "the first step that crosses this time writes a NaN at node 0"},
+  {"nan_every_time", BREACH_PARAM_BOOL, NULL, "false", 0, 0, 0, NULL, 0,
+   "write the NaN on every attempt (so retries cannot help)"},
+  {"fail_at", BREACH_PARAM_DOUBLE, "s", "inf", 0, 0, 0, NULL, 0,
+   "a step that crosses this time fails with a fatal error"},
+  BREACH_PARAM_END,
+};
+
+static int decay_create(void *state, const struct breach_env *env)
+{
+  struct decay *d = state;
+  d->env = env;
+  d->rate = breach_param_double(env->params, "rate");
+  d->u0 = breach_param_double(env->params, "initial");
+  d->slope = breach_param_double(env->params, "slope");
+  d->max_dt = breach_param_double(env->params, "max_dt");
+  d->reject_above = breach_param_double(env->params, "reject_above");
+  d->nan_at = breach_param_double(env->params, "nan_at");
+  d->nan_every_time = breach_param_bool(env->params, "nan_every_time");
+  d->fail_at = breach_param_double(env->params, "fail_at");
+  const struct breach_field_spec spec = {
+    .name = "decay_u", .loc = BREACH_LOC_NODE, .ncomp = 1, .history = 1,
+    .access = BREACH_FIELD_WRITE | BREACH_FIELD_STATE, .unit = "1",
+    .doc = "the decaying quantity of the test module"};
+  return breach_fields_declare(env->fields, &spec, env->name);
+}
+
+static int decay_init(void *state, double t0)
+{
+  struct decay *d = state;
+  d->u = breach_fields_find(d->env->fields, "decay_u");
+  double *u = breach_field_data(d->u, 0);
+  const struct breach_mesh *m = d->env->mesh;
+  for (breach_idx i = 0; i < m->n_nodes; i++)
+    u[i] = d->u0 * (1.0 + d->slope * m->x[(size_t)i * (size_t)m->dim]);
+  (void)t0;
+  return BREACH_OK;
+}
+
+static int decay_stable_dt(void *state, double t, double *dt)
+{
+  const struct decay *d = state;
+  *dt = d->max_dt;
+  (void)t;
+  return BREACH_OK;
+}
+
+static int decay_advance(void *state, double t, double dt)
+{
+  struct decay *d = state;
+  d->advances++;
+  if (t < d->fail_at && t + dt >= d->fail_at)
+    return BREACH_ERROR(d->env->ctx, BREACH_ERR_SOLVER, "%s: injected failure "
+                        "at t = %g s (fail_at)", d->env->name, d->fail_at);
+  if (dt > d->reject_above) {
+    breach_log(d->env->ctx, BREACH_LOG_DEBUG, d->env->name, "rejecting dt = "
+               "%g s > %g s", dt, d->reject_above);
+    return BREACH_RETRY;
+  }
+  double *u = breach_field_data(d->u, 0);
+  const double factor = exp(-d->rate * dt);
+  for (breach_idx i = 0; i < breach_field_count(d->u); i++) u[i] *= factor;
+  if (t < d->nan_at && t + dt >= d->nan_at && (!d->nan_done || d->nan_every_time)) {
+    u[0] = NAN;
+    d->nan_done = true;
+  }
+  return BREACH_OK;
+}
+
+static int decay_accept(void *state, double t)
+{
+  struct decay *d = state;
+  d->accepted++;
+  (void)t;
+  return BREACH_OK;
+}
+
+static int decay_save(void *state, breach_checkpoint *cp)
+{
+  const struct decay *d = state;
+  long counters[2] = {d->advances, d->accepted};
+  BREACH_CALL(breach_checkpoint_put(cp, "counters", counters, sizeof counters));
+  return breach_checkpoint_put(cp, "nan_done", &d->nan_done, sizeof d->nan_done);
+}
+
+static int decay_load(void *state, breach_checkpoint *cp)
+{
+  struct decay *d = state;
+  long counters[2];
+  size_t bytes = sizeof counters;
+  BREACH_CALL(breach_checkpoint_get(cp, "counters", counters, &bytes));
+  d->advances = counters[0];
+  d->accepted = counters[1];
+  bytes = sizeof d->nan_done;
+  return breach_checkpoint_get(cp, "nan_done", &d->nan_done, &bytes);
+}
+
+static void decay_report(void *state)
+{
+  const struct decay *d = state;
+  breach_log(d->env->ctx, BREACH_LOG_INFO, d->env->name, "%ld advances, %ld "
+             "accepted", d->advances, d->accepted);
+}
+
+static const struct breach_module_methods decay_methods = {
+  .version = BREACH_MODULE_VERSION,
+  .state_size = sizeof(struct decay),
+  .create = decay_create,
+  .init = decay_init,
+  .stable_dt = decay_stable_dt,
+  .advance = decay_advance,
+  .accept = decay_accept,
+  .save = decay_save,
+  .load = decay_load,
+  .report = decay_report,
+};
+
+static const struct breach_plugin decay_plugin = {
+  .abi = BREACH_ABI,
+  .version = 1u << 16,
+  .name = "test-decay",
+  .kind = BREACH_KIND_MODULE,
+  .summary = "test module: exact exponential decay, with injected rejections, "
+             "NaNs and failures",
+  .params = decay_params,
+  .methods = &decay_methods,
+};
+
+BREACH_PLUGIN_DEFINE(decay_plugin)

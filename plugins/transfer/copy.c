@@ -1,3 +1,98 @@
-/* placeholder */
+/* copy: node-to-node transfer between two fields on the same mesh, with an
+ * optional scale factor.  The simplest transfer, and the one PFEM-2 coupling
+ * uses (water and rockfill share one mesh). */
 #include <breach/plugin.h>
-typedef int breach_placeholder_;
+
+#include <string.h>
+
+struct copy {
+  const struct breach_env *env;
+  const char *from_name, *to_name;
+  breach_field *from, *to;
+  double scale;
+};
+
+static const struct breach_param copy_params[] = {
+  {"from", BREACH_PARAM_STRING, NULL, NULL, 0, 0, 0, NULL, 0,
+   "field to read (node or element)"},
+  {"to", BREACH_PARAM_STRING, NULL, NULL, 0, 0, 0, NULL, 0,
+   "field to write: same location and components"},
+  {"scale", BREACH_PARAM_DOUBLE, "1", "1.0", 0, 0, 0, NULL, 0,
+   "factor applied to every value"},
+  {"location", BREACH_PARAM_CHOICE, NULL, "node", 0, 0, 0, "node|element", 0,
+   "where both fields live"},
+  {"components", BREACH_PARAM_INT, NULL, "1", -1, 64, 0, NULL, 0,
+   "components of both fields (-1: the mesh dimension)"},
+  BREACH_PARAM_END,
+};
+
+static int copy_create(void *state, const struct breach_env *env)
+{
+  struct copy *c = state;
+  c->env = env;
+  c->from_name = breach_param_string(env->params, "from");
+  c->to_name = breach_param_string(env->params, "to");
+  c->scale = breach_param_double(env->params, "scale");
+  BREACH_CHECK(strcmp(c->from_name, c->to_name) != 0, env->ctx, BREACH_ERR_INPUT,
+               "%s: copy: 'from' and 'to' are the same field '%s'",
+               breach_snode_where(env->node), c->from_name);
+  /* Declaring both ends lets a scene copy into a field no module declares;
+   * a module that declares either with another shape is refused here. */
+  const char *loc = breach_param_string(env->params, "location");
+  struct breach_field_spec spec = {
+    .name = c->from_name,
+    .loc = strcmp(loc, "element") == 0 ? BREACH_LOC_ELEM : BREACH_LOC_NODE,
+    .ncomp = (int)breach_param_int(env->params, "components"),
+    .access = BREACH_FIELD_READ,
+    .doc = "source of a copy transfer"};
+  BREACH_CALL(breach_fields_declare(env->fields, &spec, env->name));
+  spec.name = c->to_name;
+  spec.access = BREACH_FIELD_WRITE;
+  spec.doc = "target of a copy transfer";
+  return breach_fields_declare(env->fields, &spec, env->name);
+}
+
+/* Fields exist once every module was created. */
+static int copy_init(void *state)
+{
+  struct copy *c = state;
+  c->from = breach_fields_find(c->env->fields, c->from_name);
+  c->to = breach_fields_find(c->env->fields, c->to_name);
+  BREACH_CHECK(c->from && c->to, c->env->ctx, BREACH_ERR_INTERNAL,
+               "copy: declared fields '%s', '%s' are missing", c->from_name,
+               c->to_name);
+  return BREACH_OK;
+}
+
+static int copy_apply(void *state, double t)
+{
+  struct copy *c = state;
+  const double *src = breach_field_data(c->from, 0);
+  double *dst = breach_field_data(c->to, 0);
+  const size_t n = (size_t)breach_field_count(c->from) *
+                   (size_t)breach_field_ncomp(c->from);
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < n; i++) dst[i] = c->scale * src[i];
+  (void)t;
+  return BREACH_OK;
+}
+
+static const struct breach_transfer_methods copy_methods = {
+  .version = BREACH_TRANSFER_VERSION,
+  .state_size = sizeof(struct copy),
+  .create = copy_create,
+  .init = copy_init,
+  .apply = copy_apply,
+};
+
+static const struct breach_plugin copy_plugin = {
+  .abi = BREACH_ABI,
+  .version = 1u << 16,
+  .name = "copy",
+  .kind = BREACH_KIND_TRANSFER,
+  .summary = "copy one field into another on the same mesh, node to node",
+  .params = copy_params,
+  .methods = &copy_methods,
+};
+
+BREACH_PLUGIN_DEFINE(copy_plugin)

@@ -1,0 +1,59 @@
+/* Plugin registry: finding, loading and checking plugins; instances.
+ * Private to the kernel. */
+#ifndef BREACH_CORE_REGISTRY_H
+#define BREACH_CORE_REGISTRY_H
+
+#include <breach/plugin.h>
+
+struct breach_registry;
+
+/* The file a plugin lives in: "<kind>-<name>" plus the platform suffix. */
+#define BREACH_PLUGIN_FILE_FMT "%s-%s"
+
+/* Find "<kind>-<name>.so" on the context's plugin path, load it once (later
+ * calls return the same descriptor) and check its ABI and method table.
+ * Errors: "no resistance plugin 'ergn' in <paths> (did you mean 'ergun'?)",
+ * "plugin '<file>' was built for breach ABI 2.0; this is 1.0 ...". */
+int breach_registry_load(breach_ctx *ctx, enum breach_kind kind,
+                         const char *name, const struct breach_plugin **plugin);
+
+/* Path of the file a loaded plugin came from, or NULL. */
+const char *breach_registry_path(breach_ctx *ctx,
+                                 const struct breach_plugin *plugin);
+
+/* One entry found by breach_registry_scan: the descriptor when the file
+ * loaded and passed the checks, otherwise NULL and the reason. */
+struct breach_plugin_entry {
+  const char *path;
+  const struct breach_plugin *plugin;
+  const char *error;
+};
+typedef void (*breach_scan_fn)(void *user, const struct breach_plugin_entry *e);
+
+/* Every plugin file on the search path, in path order, then name order.
+ * A file shadowed by one of the same name earlier on the path is skipped. */
+int breach_registry_scan(breach_ctx *ctx, breach_scan_fn fn, void *user);
+
+/* Kind from its name ("resistance"), or 0. */
+enum breach_kind breach_kind_from_name(const char *name);
+
+/* Create an instance of a plugin of `kind` described by a scene node:
+ * either a scalar naming the plugin, or a map with the name under `law`
+ * (resistance, constitutive) or `plugin` and the plugin's parameters beside
+ * it.  Parameters are validated against the plugin's schema; for
+ * resistance and constitutive plugins, `init` is called. */
+int breach_instance_create(breach_ctx *ctx, enum breach_kind kind,
+                           const breach_snode *node,
+                           struct breach_instance **inst);
+/* Create an instance from a loaded plugin and a parameter map (may be NULL);
+ * `owner` names it in messages. Calls `init` for resistance laws. */
+int breach_instance_create_from(breach_ctx *ctx,
+                                const struct breach_plugin *plugin,
+                                const breach_snode *params, const char *owner,
+                                struct breach_instance **inst);
+void breach_instance_destroy(struct breach_instance **inst);
+
+/* Free the registry held by a context (called by breach_ctx_destroy). */
+void breach_registry_free(struct breach_registry *reg);
+
+#endif
