@@ -1,3 +1,651 @@
-/* placeholder: filled in as the kernel is written */
-#include <breach/plugin.h>
-typedef int breach_placeholder_checkpoint_;
+/* Checkpoints: every STATE field with all history slots, the particle count
+ * and named blobs, in one HDF5 file written under a temporary name.
+ *
+ * Layout:
+ *   /                 attributes format = "breach-checkpoint", version
+ *   /fields           attribute particle_count
+ *   /fields/<name>    double (history + 1) x count x ncomp, attributes
+ *                     location (0 node, 1 element, 2 particle), ncomp,
+ *                     history
+ *   /blobs/<prefix><key>  uint8, 1-D
+ * Doubles are stored as H5T_NATIVE_DOUBLE so a restart reads back the very
+ * bits that were saved. */
+#include <hdf5.h>
+
+#include "ctx.h"
+#include "fields.h"
+#include "output.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define CHECKPOINT_FORMAT "breach-checkpoint"
+/* Version of the layout above; a newer file is refused. */
+#define CHECKPOINT_VERSION 1
+/* Longest "<prefix><key>" of a blob. */
+#define CHECKPOINT_KEY_MAX 255
+
+struct breach_checkpoint {
+  breach_ctx *ctx;
+  char *path;              /* final name */
+  char *tmp;               /* "<path>.tmp" while writing, else NULL */
+  hid_t file;
+  bool failed;             /* a write failed: close discards the file */
+  int fail_code;
+  char prefix[CHECKPOINT_KEY_MAX + 1];
+};
+
+/* ------------------------------------------------------------------------ */
+/* HDF5 plumbing (shared with output.c through output.h) */
+
+void breach_h5_quiet_begin(struct breach_h5_quiet *q)
+{
+  H5E_auto2_t func = NULL;
+  void *data = NULL;
+  H5Eget_auto2(H5E_DEFAULT, &func, &data);
+  q->func = (void (*)(void))func;
+  q->data = data;
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+void breach_h5_quiet_end(const struct breach_h5_quiet *q)
+{
+  H5Eset_auto2(H5E_DEFAULT, (H5E_auto2_t)q->func, q->data);
+}
+
+struct what {
+  char *buf;
+  size_t size;
+};
+
+/* Walking inward, the last description is the most specific one. */
+static herr_t take_desc(unsigned n, const H5E_error2_t *e, void *user)
+{
+  struct what *w = user;
+  if (e->desc && *e->desc) snprintf(w->buf, w->size, "%s", e->desc);
+  return 0;
+}
+
+const char *breach_h5_what(char *buf, size_t size)
+{
+  struct what w = {buf, size};
+  snprintf(buf, size, "unknown HDF5 error");
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, take_desc, &w);
+  return buf;
+}
+
+static int attr_put(hid_t loc, const char *name, hid_t type, const void *v)
+{
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (space < 0) return -1;
+  hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  int rc = a < 0 ? -1 : H5Awrite(a, type, v) < 0 ? -1 : 0;
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  return rc;
+}
+
+static int attr_get(hid_t loc, const char *name, hid_t type, void *v)
+{
+  if (H5Aexists(loc, name) <= 0) return -1;
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  if (a < 0) return -1;
+  int rc = H5Aread(a, type, v) < 0 ? -1 : 0;
+  H5Aclose(a);
+  return rc;
+}
+
+int breach_h5_attr_put_double(hid_t loc, const char *name, double v)
+{
+  return attr_put(loc, name, H5T_NATIVE_DOUBLE, &v);
+}
+
+int breach_h5_attr_put_long(hid_t loc, const char *name, long v)
+{
+  return attr_put(loc, name, H5T_NATIVE_LONG, &v);
+}
+
+int breach_h5_attr_put_string(hid_t loc, const char *name, const char *v)
+{
+  hid_t type = H5Tcopy(H5T_C_S1);
+  if (type < 0) return -1;
+  int rc = H5Tset_size(type, strlen(v) + 1) < 0 ? -1 : attr_put(loc, name, type, v);
+  H5Tclose(type);
+  return rc;
+}
+
+int breach_h5_attr_get_double(hid_t loc, const char *name, double *v)
+{
+  return attr_get(loc, name, H5T_NATIVE_DOUBLE, v);
+}
+
+int breach_h5_attr_get_long(hid_t loc, const char *name, long *v)
+{
+  return attr_get(loc, name, H5T_NATIVE_LONG, v);
+}
+
+bool breach_h5_exists(hid_t loc, const char *path)
+{
+  char part[CHECKPOINT_KEY_MAX + 64];
+  size_t len = strlen(path);
+  if (len == 0 || len >= sizeof part) return false;
+  /* H5Lexists wants every parent to exist, so check one level at a time */
+  for (size_t i = 1; i <= len; i++) {
+    if (path[i] != '/' && path[i] != '\0') continue;
+    memcpy(part, path, i);
+    part[i] = '\0';
+    if (H5Lexists(loc, part, H5P_DEFAULT) <= 0) return false;
+  }
+  return true;
+}
+
+/* Record an HDF5 failure against the checkpoint. */
+static int h5_fail(breach_checkpoint *cp, const char *doing)
+{
+  char what[256];
+  return BREACH_ERROR(cp->ctx, BREACH_ERR_IO, "checkpoint '%s': cannot %s: %s",
+                      cp->path, doing, breach_h5_what(what, sizeof what));
+}
+
+/* ------------------------------------------------------------------------ */
+/* Open and close */
+
+static void checkpoint_free(breach_checkpoint *cp)
+{
+  if (!cp) return;
+  if (cp->file >= 0) H5Fclose(cp->file);
+  free(cp->path);
+  free(cp->tmp);
+  free(cp);
+}
+
+static breach_checkpoint *checkpoint_new(breach_ctx *ctx, const char *path)
+{
+  breach_checkpoint *cp = breach_calloc(ctx, 1, sizeof *cp);
+  if (!cp) return NULL;
+  cp->ctx = ctx;
+  cp->file = H5I_INVALID_HID;
+  cp->path = breach_strdup(ctx, path);
+  if (!cp->path) {
+    free(cp);
+    return NULL;
+  }
+  return cp;
+}
+
+static int create_impl(breach_checkpoint *cp)
+{
+  size_t n = strlen(cp->path) + 5;
+  cp->tmp = breach_calloc(cp->ctx, n, 1);
+  if (!cp->tmp) return BREACH_ERR_NOMEM;
+  snprintf(cp->tmp, n, "%s.tmp", cp->path);
+  cp->file = H5Fcreate(cp->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (cp->file < 0) {
+    char what[256];
+    return BREACH_ERROR(cp->ctx, BREACH_ERR_IO,
+                        "checkpoint '%s': cannot create '%s': %s", cp->path,
+                        cp->tmp, breach_h5_what(what, sizeof what));
+  }
+  if (breach_h5_attr_put_string(cp->file, "format", CHECKPOINT_FORMAT) < 0 ||
+      breach_h5_attr_put_long(cp->file, "version", CHECKPOINT_VERSION) < 0)
+    return h5_fail(cp, "write its header");
+  return BREACH_OK;
+}
+
+int breach_checkpoint_create(breach_ctx *ctx, const char *path,
+                             breach_checkpoint **out)
+{
+  *out = NULL;
+  BREACH_CHECK(path && *path, ctx, BREACH_ERR_ARG, "checkpoint: empty path");
+  breach_checkpoint *cp = checkpoint_new(ctx, path);
+  if (!cp) return BREACH_ERR_NOMEM;
+  struct breach_h5_quiet q;
+  breach_h5_quiet_begin(&q);
+  int rc = create_impl(cp);
+  if (rc && cp->tmp && cp->file >= 0) {
+    H5Fclose(cp->file);
+    cp->file = H5I_INVALID_HID;
+    unlink(cp->tmp);
+  }
+  breach_h5_quiet_end(&q);
+  if (rc) {
+    checkpoint_free(cp);
+    return rc;
+  }
+  *out = cp;
+  return BREACH_OK;
+}
+
+static int open_impl(breach_checkpoint *cp)
+{
+  breach_ctx *ctx = cp->ctx;
+  struct stat st;
+  BREACH_CHECK(stat(cp->path, &st) == 0, ctx, BREACH_ERR_IO,
+               "checkpoint '%s': %s", cp->path, strerror(errno));
+  BREACH_CHECK(S_ISREG(st.st_mode), ctx, BREACH_ERR_IO,
+               "checkpoint '%s' is not a regular file", cp->path);
+  BREACH_CHECK(H5Fis_hdf5(cp->path) > 0, ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' is not an HDF5 file (corrupt, or not a "
+               "checkpoint)", cp->path);
+  cp->file = H5Fopen(cp->path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (cp->file < 0) {
+    char what[256];
+    return BREACH_ERROR(ctx, BREACH_ERR_INPUT,
+                        "checkpoint '%s' cannot be read (corrupt or "
+                        "truncated?): %s", cp->path,
+                        breach_h5_what(what, sizeof what));
+  }
+  char format[sizeof CHECKPOINT_FORMAT] = "";
+  bool ours = false;
+  if (H5Aexists(cp->file, "format") > 0) {
+    hid_t a = H5Aopen(cp->file, "format", H5P_DEFAULT);
+    hid_t type = a >= 0 ? H5Aget_type(a) : H5I_INVALID_HID;
+    if (type >= 0 && H5Tget_class(type) == H5T_STRING &&
+        H5Tget_size(type) == sizeof format)
+      ours = H5Aread(a, type, format) >= 0 &&
+             strcmp(format, CHECKPOINT_FORMAT) == 0;
+    if (type >= 0) H5Tclose(type);
+    if (a >= 0) H5Aclose(a);
+  }
+  BREACH_CHECK(ours, ctx, BREACH_ERR_INPUT,
+               "'%s' is an HDF5 file but not a breach checkpoint", cp->path);
+  long version = 0;
+  BREACH_CHECK(breach_h5_attr_get_long(cp->file, "version", &version) == 0 &&
+               version >= 1 && version <= CHECKPOINT_VERSION, ctx,
+               BREACH_ERR_INPUT,
+               "checkpoint '%s' has layout version %ld; this breach reads up "
+               "to %d", cp->path, version, CHECKPOINT_VERSION);
+  return BREACH_OK;
+}
+
+int breach_checkpoint_open(breach_ctx *ctx, const char *path,
+                           breach_checkpoint **out)
+{
+  *out = NULL;
+  BREACH_CHECK(path && *path, ctx, BREACH_ERR_ARG, "checkpoint: empty path");
+  breach_checkpoint *cp = checkpoint_new(ctx, path);
+  if (!cp) return BREACH_ERR_NOMEM;
+  struct breach_h5_quiet q;
+  breach_h5_quiet_begin(&q);
+  int rc = open_impl(cp);
+  if (rc) checkpoint_free(cp);
+  breach_h5_quiet_end(&q);
+  if (rc) return rc;
+  *out = cp;
+  return BREACH_OK;
+}
+
+int breach_checkpoint_close(breach_checkpoint **pcp)
+{
+  breach_checkpoint *cp = *pcp;
+  if (!cp) return BREACH_OK;
+  *pcp = NULL;
+  struct breach_h5_quiet q;
+  breach_h5_quiet_begin(&q);
+  int rc = BREACH_OK;
+  if (cp->file >= 0 && H5Fclose(cp->file) < 0 && !cp->failed)
+    rc = h5_fail(cp, "finish writing");
+  cp->file = H5I_INVALID_HID;
+  breach_h5_quiet_end(&q);
+  if (cp->tmp) {
+    if (cp->failed) {
+      rc = cp->fail_code;
+      unlink(cp->tmp);
+    } else if (rc) {
+      unlink(cp->tmp);
+    } else if (rename(cp->tmp, cp->path) != 0) {
+      rc = BREACH_ERROR(cp->ctx, BREACH_ERR_IO,
+                        "checkpoint '%s': cannot rename '%s' into place: %s",
+                        cp->path, cp->tmp, strerror(errno));
+      unlink(cp->tmp);
+    }
+  }
+  checkpoint_free(cp);
+  return rc;
+}
+
+void breach_checkpoint_set_prefix(breach_checkpoint *cp, const char *prefix)
+{
+  snprintf(cp->prefix, sizeof cp->prefix, "%s", prefix ? prefix : "");
+}
+
+/* Note a failed write so that close does not rename a partial file. */
+static int writing_failed(breach_checkpoint *cp, int rc)
+{
+  if (rc && cp->tmp && !cp->failed) {
+    cp->failed = true;
+    cp->fail_code = rc;
+  }
+  return rc;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Fields */
+
+static bool saved(breach_field *f)
+{
+  return breach_field_access(f) & BREACH_FIELD_STATE;
+}
+
+static int write_field(breach_checkpoint *cp, hid_t group, breach_field *f)
+{
+  int h = breach_field_history(f);
+  int nc = breach_field_ncomp(f);
+  breach_idx n = breach_field_count(f);
+  hsize_t dims[3] = {(hsize_t)h + 1, (hsize_t)n, (hsize_t)nc};
+  hid_t space = H5Screate_simple(3, dims, NULL);
+  hid_t ds = space < 0 ? H5I_INVALID_HID
+                       : H5Dcreate2(group, breach_field_name(f),
+                                    H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                    H5P_DEFAULT, H5P_DEFAULT);
+  bool ok = ds >= 0 &&
+            breach_h5_attr_put_long(ds, "location", breach_field_loc(f)) == 0 &&
+            breach_h5_attr_put_long(ds, "ncomp", nc) == 0 &&
+            breach_h5_attr_put_long(ds, "history", h) == 0;
+  /* one slot at a time: particle slots are not adjacent in memory */
+  hsize_t mdim = (hsize_t)n * (hsize_t)nc;
+  hid_t mem = ok && n > 0 ? H5Screate_simple(1, &mdim, NULL) : H5I_INVALID_HID;
+  for (int k = 0; ok && n > 0 && k <= h; k++) {
+    hsize_t start[3] = {(hsize_t)k, 0, 0};
+    hsize_t count[3] = {1, (hsize_t)n, (hsize_t)nc};
+    ok = mem >= 0 &&
+         H5Sselect_hyperslab(space, H5S_SELECT_SET, start, NULL, count,
+                             NULL) >= 0 &&
+         H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT,
+                  breach_field_data(f, k)) >= 0;
+  }
+  if (mem >= 0) H5Sclose(mem);
+  if (ds >= 0) H5Dclose(ds);
+  if (space >= 0) H5Sclose(space);
+  if (!ok) {
+    char what[256];
+    return BREACH_ERROR(cp->ctx, BREACH_ERR_IO,
+                        "checkpoint '%s': cannot write field '%s': %s",
+                        cp->path, breach_field_name(f),
+                        breach_h5_what(what, sizeof what));
+  }
+  return BREACH_OK;
+}
+
+static int save_impl(breach_checkpoint *cp, breach_fields *fs)
+{
+  BREACH_CHECK(cp->tmp, cp->ctx, BREACH_ERR_INTERNAL,
+               "checkpoint '%s' is open for reading", cp->path);
+  BREACH_CHECK(breach_fields_allocated(fs), cp->ctx, BREACH_ERR_INTERNAL,
+               "checkpoint '%s': fields are not allocated", cp->path);
+  hid_t g = H5Gcreate2(cp->file, "fields", H5P_DEFAULT, H5P_DEFAULT,
+                       H5P_DEFAULT);
+  if (g < 0) return h5_fail(cp, "create /fields");
+  int rc = BREACH_OK;
+  if (breach_h5_attr_put_long(g, "particle_count",
+                              breach_fields_particle_count(fs)) < 0)
+    rc = h5_fail(cp, "write the particle count");
+  for (size_t i = 0; rc == 0 && i < breach_fields_count(fs); i++) {
+    breach_field *f = breach_fields_at(fs, i);
+    if (saved(f)) rc = write_field(cp, g, f);
+  }
+  H5Gclose(g);
+  return rc;
+}
+
+int breach_checkpoint_save_fields(breach_checkpoint *cp, breach_fields *fs)
+{
+  struct breach_h5_quiet q;
+  breach_h5_quiet_begin(&q);
+  int rc = save_impl(cp, fs);
+  breach_h5_quiet_end(&q);
+  return writing_failed(cp, rc);
+}
+
+static const char *entity_plural(long loc)
+{
+  return loc == BREACH_LOC_NODE ? "nodes"
+         : loc == BREACH_LOC_ELEM ? "elements"
+                                  : "particles";
+}
+
+/* Check one stored field against its declaration; a mismatch is named. */
+static int check_field(breach_checkpoint *cp, hid_t g, breach_field *f,
+                       long n_particles)
+{
+  breach_ctx *ctx = cp->ctx;
+  const char *name = breach_field_name(f);
+  BREACH_CHECK(H5Lexists(g, name, H5P_DEFAULT) > 0, ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' does not match the scene: field '%s' is "
+               "missing there", cp->path, name);
+  hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
+  if (ds < 0) return h5_fail(cp, "open a field");
+  long loc = -1, nc = -1, h = -1;
+  hsize_t dims[3] = {0, 0, 0};
+  hid_t space = H5Dget_space(ds);
+  bool ok = breach_h5_attr_get_long(ds, "location", &loc) == 0 &&
+            breach_h5_attr_get_long(ds, "ncomp", &nc) == 0 &&
+            breach_h5_attr_get_long(ds, "history", &h) == 0 && space >= 0 &&
+            H5Sget_simple_extent_ndims(space) == 3 &&
+            H5Sget_simple_extent_dims(space, dims, NULL) == 3;
+  if (space >= 0) H5Sclose(space);
+  H5Dclose(ds);
+  BREACH_CHECK(ok && (hsize_t)h + 1 == dims[0] && (hsize_t)nc == dims[2],
+               ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' is corrupt: field '%s' has a bad layout",
+               cp->path, name);
+  long here_loc = breach_field_loc(f);
+  BREACH_CHECK(loc == here_loc, ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' does not match the scene: field '%s' is on "
+               "%s there, on %s here", cp->path, name, entity_plural(loc),
+               entity_plural(here_loc));
+  BREACH_CHECK(nc == breach_field_ncomp(f), ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' does not match the scene: field '%s' has %ld "
+               "component%s there, %d here", cp->path, name, nc,
+               nc == 1 ? "" : "s", breach_field_ncomp(f));
+  BREACH_CHECK(h == breach_field_history(f), ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' does not match the scene: field '%s' keeps "
+               "%ld previous step%s there, %d here", cp->path, name, h,
+               h == 1 ? "" : "s", breach_field_history(f));
+  long want = loc == BREACH_LOC_PARTICLE ? n_particles
+                                         : (long)breach_field_count(f);
+  BREACH_CHECK((hsize_t)want == dims[1], ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' does not match the scene: field '%s' is on "
+               "%llu %s there, %ld here", cp->path, name,
+               (unsigned long long)dims[1], entity_plural(loc), want);
+  return BREACH_OK;
+}
+
+static int read_field(breach_checkpoint *cp, hid_t g, breach_field *f)
+{
+  int h = breach_field_history(f);
+  int nc = breach_field_ncomp(f);
+  breach_idx n = breach_field_count(f);
+  if (n == 0) return BREACH_OK;
+  hid_t ds = H5Dopen2(g, breach_field_name(f), H5P_DEFAULT);
+  hid_t space = ds >= 0 ? H5Dget_space(ds) : H5I_INVALID_HID;
+  hsize_t mdim = (hsize_t)n * (hsize_t)nc;
+  hid_t mem = H5Screate_simple(1, &mdim, NULL);
+  bool ok = ds >= 0 && space >= 0 && mem >= 0;
+  for (int k = 0; ok && k <= h; k++) {
+    hsize_t start[3] = {(hsize_t)k, 0, 0};
+    hsize_t count[3] = {1, (hsize_t)n, (hsize_t)nc};
+    ok = H5Sselect_hyperslab(space, H5S_SELECT_SET, start, NULL, count,
+                             NULL) >= 0 &&
+         H5Dread(ds, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT,
+                 breach_field_data(f, k)) >= 0;
+  }
+  if (mem >= 0) H5Sclose(mem);
+  if (space >= 0) H5Sclose(space);
+  if (ds >= 0) H5Dclose(ds);
+  if (!ok) {
+    char what[256];
+    return BREACH_ERROR(cp->ctx, BREACH_ERR_INPUT,
+                        "checkpoint '%s': cannot read field '%s': %s",
+                        cp->path, breach_field_name(f),
+                        breach_h5_what(what, sizeof what));
+  }
+  return BREACH_OK;
+}
+
+static int load_impl(breach_checkpoint *cp, breach_fields *fs)
+{
+  breach_ctx *ctx = cp->ctx;
+  BREACH_CHECK(breach_fields_allocated(fs), ctx, BREACH_ERR_INTERNAL,
+               "checkpoint '%s': fields are not allocated", cp->path);
+  BREACH_CHECK(H5Lexists(cp->file, "fields", H5P_DEFAULT) > 0, ctx,
+               BREACH_ERR_INPUT, "checkpoint '%s' holds no fields", cp->path);
+  hid_t g = H5Gopen2(cp->file, "fields", H5P_DEFAULT);
+  if (g < 0) return h5_fail(cp, "open /fields");
+  long n_particles = -1;
+  H5G_info_t info;
+  int rc = BREACH_OK;
+  if (breach_h5_attr_get_long(g, "particle_count", &n_particles) < 0 ||
+      n_particles < 0 || n_particles > INT32_MAX ||
+      H5Gget_info(g, &info) < 0)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT,
+                      "checkpoint '%s' is corrupt: no particle count",
+                      cp->path);
+  /* everything is checked before anything is overwritten */
+  for (hsize_t i = 0; rc == 0 && i < info.nlinks; i++) {
+    char name[128];
+    if (H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name,
+                           sizeof name, H5P_DEFAULT) < 0) {
+      rc = h5_fail(cp, "list its fields");
+      break;
+    }
+    breach_field *f = breach_fields_find(fs, name);
+    if (!f || !saved(f))
+      rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT,
+                        "checkpoint '%s' does not match the scene: field '%s' "
+                        "is there but %s here", cp->path, name,
+                        f ? "not a state field" : "not declared");
+  }
+  for (size_t i = 0; rc == 0 && i < breach_fields_count(fs); i++) {
+    breach_field *f = breach_fields_at(fs, i);
+    if (saved(f)) rc = check_field(cp, g, f, n_particles);
+  }
+  if (rc == 0)
+    rc = breach_fields_resize_particles(fs, (breach_idx)n_particles);
+  for (size_t i = 0; rc == 0 && i < breach_fields_count(fs); i++) {
+    breach_field *f = breach_fields_at(fs, i);
+    if (saved(f)) rc = read_field(cp, g, f);
+  }
+  H5Gclose(g);
+  return rc;
+}
+
+int breach_checkpoint_load_fields(breach_checkpoint *cp, breach_fields *fs)
+{
+  struct breach_h5_quiet q;
+  breach_h5_quiet_begin(&q);
+  int rc = load_impl(cp, fs);
+  breach_h5_quiet_end(&q);
+  return rc;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Blobs */
+
+static int blob_path(breach_checkpoint *cp, const char *key, char *buf,
+                     size_t size)
+{
+  BREACH_CHECK(key && *key && key[0] != '/' && key[strlen(key) - 1] != '/',
+               cp->ctx, BREACH_ERR_ARG,
+               "checkpoint '%s': bad entry name '%s'", cp->path,
+               key ? key : "(null)");
+  int n = snprintf(buf, size, "blobs/%s%s", cp->prefix, key);
+  BREACH_CHECK(n > 0 && (size_t)n < size && strstr(buf, "//") == NULL,
+               cp->ctx, BREACH_ERR_ARG,
+               "checkpoint '%s': bad entry name '%s%s'", cp->path, cp->prefix,
+               key);
+  return BREACH_OK;
+}
+
+static int put_impl(breach_checkpoint *cp, const char *key, const void *data,
+                    size_t bytes)
+{
+  char path[CHECKPOINT_KEY_MAX + 16];
+  BREACH_CALL(blob_path(cp, key, path, sizeof path));
+  BREACH_CHECK(cp->tmp, cp->ctx, BREACH_ERR_INTERNAL,
+               "checkpoint '%s' is open for reading (put '%s')", cp->path,
+               path + 6);
+  BREACH_CHECK(!breach_h5_exists(cp->file, path), cp->ctx, BREACH_ERR_INTERNAL,
+               "checkpoint '%s': entry '%s' written twice", cp->path, path + 6);
+  BREACH_CHECK(data || bytes == 0, cp->ctx, BREACH_ERR_ARG,
+               "checkpoint '%s': entry '%s' has no data", cp->path, path + 6);
+  hsize_t dim = bytes;
+  hid_t space = H5Screate_simple(1, &dim, NULL);
+  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  bool ok = space >= 0 && lcpl >= 0 &&
+            H5Pset_create_intermediate_group(lcpl, 1) >= 0;
+  hid_t ds = ok ? H5Dcreate2(cp->file, path, H5T_NATIVE_UINT8, space, lcpl,
+                             H5P_DEFAULT, H5P_DEFAULT)
+                : H5I_INVALID_HID;
+  ok = ds >= 0 && (bytes == 0 || H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL,
+                                          H5S_ALL, H5P_DEFAULT, data) >= 0);
+  if (ds >= 0) H5Dclose(ds);
+  if (lcpl >= 0) H5Pclose(lcpl);
+  if (space >= 0) H5Sclose(space);
+  if (!ok) {
+    char what[256];
+    return BREACH_ERROR(cp->ctx, BREACH_ERR_IO,
+                        "checkpoint '%s': cannot write entry '%s': %s",
+                        cp->path, path + 6, breach_h5_what(what, sizeof what));
+  }
+  return BREACH_OK;
+}
+
+int breach_checkpoint_put(breach_checkpoint *cp, const char *key,
+                          const void *data, size_t bytes)
+{
+  struct breach_h5_quiet q;
+  breach_h5_quiet_begin(&q);
+  int rc = put_impl(cp, key, data, bytes);
+  breach_h5_quiet_end(&q);
+  return writing_failed(cp, rc);
+}
+
+static int get_impl(breach_checkpoint *cp, const char *key, void *data,
+                    size_t *bytes)
+{
+  char path[CHECKPOINT_KEY_MAX + 16];
+  BREACH_CALL(blob_path(cp, key, path, sizeof path));
+  BREACH_CHECK(breach_h5_exists(cp->file, path), cp->ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' has no entry '%s'", cp->path, path + 6);
+  hid_t ds = H5Dopen2(cp->file, path, H5P_DEFAULT);
+  hid_t space = ds >= 0 ? H5Dget_space(ds) : H5I_INVALID_HID;
+  hssize_t n = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+  int rc = BREACH_OK;
+  if (n < 0 || (space >= 0 && H5Sget_simple_extent_ndims(space) != 1)) {
+    rc = BREACH_ERROR(cp->ctx, BREACH_ERR_INPUT,
+                      "checkpoint '%s' is corrupt: entry '%s' is not a byte "
+                      "array", cp->path, path + 6);
+  } else if ((size_t)n > *bytes) {
+    rc = BREACH_ERROR(cp->ctx, BREACH_ERR_INPUT,
+                      "checkpoint '%s': entry '%s' holds %lld bytes, more "
+                      "than the %zu expected", cp->path, path + 6,
+                      (long long)n, *bytes);
+    *bytes = (size_t)n;
+  } else {
+    if (n > 0 && H5Dread(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                         data) < 0) {
+      char what[256];
+      rc = BREACH_ERROR(cp->ctx, BREACH_ERR_INPUT,
+                        "checkpoint '%s': cannot read entry '%s': %s",
+                        cp->path, path + 6, breach_h5_what(what, sizeof what));
+    }
+    *bytes = (size_t)n;
+  }
+  if (space >= 0) H5Sclose(space);
+  if (ds >= 0) H5Dclose(ds);
+  return rc;
+}
+
+int breach_checkpoint_get(breach_checkpoint *cp, const char *key, void *data,
+                          size_t *bytes)
+{
+  struct breach_h5_quiet q;
+  breach_h5_quiet_begin(&q);
+  int rc = get_impl(cp, key, data, bytes);
+  breach_h5_quiet_end(&q);
+  return rc;
+}

@@ -36,7 +36,35 @@ int breach_checkpoint_open(breach_ctx *ctx, const char *path,
 void breach_checkpoint_set_prefix(breach_checkpoint *cp, const char *prefix);
 int breach_checkpoint_save_fields(breach_checkpoint *cp, breach_fields *f);
 int breach_checkpoint_load_fields(breach_checkpoint *cp, breach_fields *f);
-/* Finish (rename into place when writing) and free. */
+/* Finish (rename into place when writing) and free.  After a failed write
+ * the temporary file is removed and the earlier error's code returned. */
 int breach_checkpoint_close(breach_checkpoint **cp);
+
+/* ------------------------------------------------------------------------ */
+/* HDF5 plumbing shared by output.c and checkpoint.c. */
+
+/* HDF5 prints its error stack on every failure unless told not to.  That
+ * setting is library state, so each kernel call that uses HDF5 turns the
+ * printing off on entry and restores it on exit. */
+struct breach_h5_quiet {
+  void (*func)(void);
+  void *data;
+};
+void breach_h5_quiet_begin(struct breach_h5_quiet *q);
+void breach_h5_quiet_end(const struct breach_h5_quiet *q);
+/* The most specific message on HDF5's error stack, e.g. "file signature not
+ * found", written into buf (also returned). */
+const char *breach_h5_what(char *buf, size_t size);
+
+#ifdef H5_VERS_MAJOR /* for files that include hdf5.h first */
+/* Scalar attributes; return a negative value on failure. */
+int breach_h5_attr_put_double(hid_t loc, const char *name, double v);
+int breach_h5_attr_put_long(hid_t loc, const char *name, long v);
+int breach_h5_attr_put_string(hid_t loc, const char *name, const char *v);
+int breach_h5_attr_get_double(hid_t loc, const char *name, double *v);
+int breach_h5_attr_get_long(hid_t loc, const char *name, long *v);
+/* Whether every component of the path "a/b/c" under loc exists. */
+bool breach_h5_exists(hid_t loc, const char *path);
+#endif
 
 #endif

@@ -13,6 +13,11 @@ unit_tests += {
 # mesh
 
 # fields, output, checkpoints
+unit_tests += {
+  'fields' : files('fields.c'),
+  'output' : files('output.c'),
+  'checkpoint' : files('checkpoint.c'),
+}
 
 # linear algebra, resistance laws
 unit_tests += {
