@@ -30,6 +30,8 @@ struct decay {
 };
 
 static const struct breach_param decay_params[] = {
+  {"field", BREACH_PARAM_STRING, NULL, "decay_u", 0, 0, 0, NULL, 0,
+   "name of the nodal field that decays"},
   {"rate", BREACH_PARAM_DOUBLE, "1/s", "1.0", 0, INFINITY, 0, NULL, 0,
    "decay rate of du/dt = -rate u"},
   {"initial", BREACH_PARAM_DOUBLE, "1", "1.0", 0, 0, 0, NULL, 0,
@@ -63,7 +65,7 @@ static int decay_create(void *state, const struct breach_env *env)
   d->nan_every_time = breach_param_bool(env->params, "nan_every_time");
   d->fail_at = breach_param_double(env->params, "fail_at");
   const struct breach_field_spec spec = {
-    .name = "decay_u", .loc = BREACH_LOC_NODE, .ncomp = 1, .history = 1,
+    .name = breach_param_string(env->params, "field"), .loc = BREACH_LOC_NODE, .ncomp = 1, .history = 1,
     .access = BREACH_FIELD_WRITE | BREACH_FIELD_STATE, .unit = "1",
     .doc = "the decaying quantity of the test module"};
   return breach_fields_declare(env->fields, &spec, env->name);
@@ -72,7 +74,8 @@ static int decay_create(void *state, const struct breach_env *env)
 static int decay_init(void *state, double t0)
 {
   struct decay *d = state;
-  d->u = breach_fields_find(d->env->fields, "decay_u");
+  d->u = breach_fields_find(d->env->fields,
+                            breach_param_string(d->env->params, "field"));
   double *u = breach_field_data(d->u, 0);
   const struct breach_mesh *m = d->env->mesh;
   for (breach_idx i = 0; i < m->n_nodes; i++)
