@@ -38,7 +38,23 @@ const char *breach_suggest(const char *word, const char *const *candidates,
 int breach_unit_factor(breach_ctx *ctx, const char *from, const char *to,
                        double *factor);
 
-/* Creates the plugin instance of a PLUGIN parameter. */
+/* The plugin a PLUGIN-parameter value names: a scalar ("ergun") or a map
+ * whose key `law` (else `name`) gives it ({law: ergun, diameter: 0.03}).
+ * That key is marked as the map's selector: breach_params_create and
+ * breach_snode_check_keys skip it, so the rest of the map can be validated
+ * against the named plugin's schema. */
+int breach_snode_plugin_name(breach_ctx *ctx, const breach_snode *node,
+                             const char **name);
+/* The key of the i-th entry of a map as a node (for its location). */
+const breach_snode *breach_snode_key_node(const breach_snode *map, size_t i);
+/* Whether a map value is the one breach_snode_plugin_name took the name
+ * from. */
+bool breach_snode_is_selector(const breach_snode *value);
+
+/* Creates the plugin instance of a PLUGIN parameter from its scene node
+ * (see breach_snode_plugin_name).  Called with node == NULL to release
+ * *inst again when a later parameter of the same schema fails, since
+ * breach_params_create then returns no object to destroy. */
 typedef int (*breach_instance_maker)(void *user, enum breach_kind kind,
                                      const breach_snode *node,
                                      struct breach_instance **inst);

@@ -9,6 +9,11 @@ unit_tests += {
 }
 
 # scene, parameters, units
+unit_tests += {
+  'scene-yaml' : files('scene-yaml.c'),
+  'scene-params' : files('scene-params.c'),
+  'units' : files('units.c'),
+}
 
 # mesh
 
