@@ -17,3 +17,12 @@ test_common_dep = declare_dependency(link_with : test_common,
   dependencies : [breach_core_dep])
 
 subdir('unit')
+subdir('bench')
+
+# The breach command end to end, and every bad input of tests/data/bad.
+test('unit/cli', find_program('cli/cli.sh'),
+  args : [breach_exe],
+  env : test_env,
+  suite : 'unit',
+  depends : breach_plugin_targets,
+  timeout : 300)

@@ -10,6 +10,7 @@
 #include <breach/plugin.h>
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 struct decay {
@@ -24,6 +25,8 @@ struct decay {
   double nan_at;          /* [s] the first step crossing it writes a NaN */
   double fail_at;         /* [s] a step crossing it fails fatally */
   bool nan_every_time;    /* write the NaN on every attempt, not only once */
+  const struct breach_instance *law; /* optional resistance law */
+  double *law_buf;        /* porosity, diameter, speed, drop per node */
   long advances;          /* attempted advances, kept across checkpoints */
   long accepted;
   bool nan_done;
@@ -49,8 +52,19 @@ static const struct breach_param decay_params[] = {
    "write the NaN on every attempt (so retries cannot help)"},
   {"fail_at", BREACH_PARAM_DOUBLE, "s", "inf", 0, 0, 0, NULL, 0,
    "a step that crosses this time fails with a fatal error"},
+  {"law", BREACH_PARAM_PLUGIN, NULL, "", 0, 0, 0, "resistance", 0,
+   "a resistance law evaluated every step at |u| (to test plugin errors "
+   "during a run); none by default"},
   BREACH_PARAM_END,
 };
+
+/* Porosity and grain diameter at which the optional law is evaluated: the
+ * thesis' rockfill (n = 0.4052, D50 = 35.04 mm). */
+#define DECAY_LAW_POROSITY 0.4052
+#define DECAY_LAW_DIAMETER 0.03504
+/* Water density [kg/m^3] and dynamic viscosity [Pa s] for the law. */
+#define DECAY_LAW_DENSITY 1000.0
+#define DECAY_LAW_VISCOSITY 1.0e-3
 
 static int decay_create(void *state, const struct breach_env *env)
 {
@@ -64,6 +78,7 @@ static int decay_create(void *state, const struct breach_env *env)
   d->nan_at = breach_param_double(env->params, "nan_at");
   d->nan_every_time = breach_param_bool(env->params, "nan_every_time");
   d->fail_at = breach_param_double(env->params, "fail_at");
+  d->law = breach_param_instance(env->params, "law");
   const struct breach_field_spec spec = {
     .name = breach_param_string(env->params, "field"), .loc = BREACH_LOC_NODE, .ncomp = 1, .history = 1,
     .access = BREACH_FIELD_WRITE | BREACH_FIELD_STATE, .unit = "1",
@@ -81,7 +96,30 @@ static int decay_init(void *state, double t0)
   for (breach_idx i = 0; i < m->n_nodes; i++)
     u[i] = d->u0 * (1.0 + d->slope * m->x[(size_t)i * (size_t)m->dim]);
   (void)t0;
+  if (d->law) {
+    const size_t n = (size_t)m->n_nodes;
+    d->law_buf = malloc(4 * n * sizeof *d->law_buf);
+    BREACH_CHECK(d->law_buf, d->env->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+                 d->env->name);
+    for (size_t i = 0; i < n; i++) {
+      d->law_buf[i] = DECAY_LAW_POROSITY;
+      d->law_buf[n + i] = DECAY_LAW_DIAMETER;
+    }
+  }
   return BREACH_OK;
+}
+
+/* Evaluate the optional law at speed |u| over every node. */
+static int decay_eval_law(struct decay *d, const double *u)
+{
+  const size_t n = (size_t)breach_field_count(d->u);
+  double *speed = d->law_buf + 2 * n, *drop = d->law_buf + 3 * n;
+  for (size_t i = 0; i < n; i++) speed[i] = fabs(u[i]);
+  const struct breach_resistance_batch in = {
+    .n = n, .porosity = d->law_buf, .diameter = d->law_buf + n, .speed = speed,
+    .density = DECAY_LAW_DENSITY, .viscosity = DECAY_LAW_VISCOSITY};
+  const struct breach_resistance_result out = {.drop = drop};
+  return breach_resistance_eval(d->law, &in, &out);
 }
 
 static int decay_stable_dt(void *state, double t, double *dt)
@@ -107,6 +145,7 @@ static int decay_advance(void *state, double t, double dt)
   double *u = breach_field_data(d->u, 0);
   const double factor = exp(-d->rate * dt);
   for (breach_idx i = 0; i < breach_field_count(d->u); i++) u[i] *= factor;
+  if (d->law) BREACH_CALL(decay_eval_law(d, u));
   if (t < d->nan_at && t + dt >= d->nan_at && (!d->nan_done || d->nan_every_time)) {
     u[0] = NAN;
     d->nan_done = true;
@@ -149,6 +188,13 @@ static void decay_report(void *state)
              "accepted", d->advances, d->accepted);
 }
 
+static void decay_destroy(void *state)
+{
+  struct decay *d = state;
+  free(d->law_buf);
+  d->law_buf = NULL;
+}
+
 static const struct breach_module_methods decay_methods = {
   .version = BREACH_MODULE_VERSION,
   .state_size = sizeof(struct decay),
@@ -160,6 +206,7 @@ static const struct breach_module_methods decay_methods = {
   .save = decay_save,
   .load = decay_load,
   .report = decay_report,
+  .destroy = decay_destroy,
 };
 
 static const struct breach_plugin decay_plugin = {

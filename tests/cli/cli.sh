@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# The breach command end to end: the demo runs, listings work, and every
+# bad input of tests/data/bad gets exactly one error line with its location
+# and exit status 1.  Usage: cli.sh BREACH_BINARY
+set -u
+breach=$1
+data=${BREACH_TEST_DATA:?}/bad
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+}
+
+# expect_error NAME REGEX ARGS...: exit 1, stderr one line matching REGEX
+expect_error() {
+  local name=$1 regex=$2
+  shift 2
+  "$breach" -l warn "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  local lines
+  lines=$(wc -l <"$tmp/err")
+  if [ "$rc" -ne 1 ]; then
+    fail "$name: exit status $rc, expected 1"
+  elif [ "$lines" -ne 1 ]; then
+    fail "$name: $lines lines on stderr, expected 1:"
+    cat "$tmp/err"
+  elif ! grep -Eq "$regex" "$tmp/err"; then
+    fail "$name: '$(cat "$tmp/err")' does not match /$regex/"
+  else
+    echo "ok: $name: $(cat "$tmp/err")"
+  fi
+}
+
+# the demo scene runs and writes its output
+cd "$tmp" || exit 1
+if "$breach" -l warn run -p none "${BREACH_SOURCE_ROOT:?}/examples/demo/scene.yaml" -o demo; then
+  for f in demo/run.h5 demo/run.xmf; do
+    [ -s "$f" ] || fail "demo: $f missing"
+  done
+  echo "ok: demo ran"
+else
+  fail "demo run failed"
+fi
+# a second run into the same directory is refused, -f allows it
+expect_error "non-empty output" "demo.*not empty" run -p none \
+  "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" -o demo
+"$breach" -l warn run -p none -f "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" -o demo ||
+  fail "--overwrite run failed"
+
+"$breach" plugins >"$tmp/plugins" || fail "breach plugins failed"
+for name in ergun darcy forchheimer exponential custom copy test-decay; do
+  grep -q " $name " "$tmp/plugins" || fail "breach plugins does not list $name"
+done
+grep -q "ABI 2.0" "$tmp/plugins" || fail "breach plugins does not flag test-abi"
+"$breach" plugins -d ergun | grep -q "diameter\|porosity\|constant" ||
+  fail "breach plugins -d ergun shows no parameters"
+"$breach" version | grep -q "plugin ABI 1.0" || fail "breach version"
+"$breach" check "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" >/dev/null 2>&1 ||
+  fail "breach check on the demo failed"
+
+"$breach" frobnicate >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] || fail "unknown command: exit status not 2"
+"$breach" rn x.yaml >/dev/null 2>"$tmp/err"
+grep -q "did you mean 'run'" "$tmp/err" || fail "unknown command: no suggestion"
+
+# bad input: one line naming the place, exit status 1
+expect_error "missing scene" "nope.yaml.*No such file" run "$data/nope.yaml"
+expect_error "malformed yaml" "malformed.yaml:[0-9]+:[0-9]+: YAML syntax error" check "$data/malformed.yaml"
+expect_error "unknown key" "unknown-key.yaml:[0-9]+:[0-9]+: .*did you mean 'dt_max'" check "$data/unknown-key.yaml"
+expect_error "wrong type" "wrong-type.yaml:[0-9]+:[0-9]+: .*number" check "$data/wrong-type.yaml"
+expect_error "out of range" "out-of-range.yaml:[0-9]+:[0-9]+: .*reduction" check "$data/out-of-range.yaml"
+expect_error "wrong unit" "wrong-unit.yaml:[0-9]+:[0-9]+: .*kg" check "$data/wrong-unit.yaml"
+expect_error "missing mesh" "no-such-mesh.msh" check "$data/missing-mesh.yaml"
+expect_error "truncated msh" "truncated.msh" check "$data/truncated-mesh.yaml"
+expect_error "corrupt mdpa" "corrupt.mdpa:[0-9]+" check "$data/corrupt-mdpa.yaml"
+expect_error "inverted element" "inverted.msh.*element [0-9]+.*inverted" check "$data/inverted-mesh.yaml"
+expect_error "missing plugin" "missing-plugin.yaml:[0-9]+:[0-9]+: no module plugin 'fluid-levelsett'" check "$data/missing-plugin.yaml"
+expect_error "plugin of another ABI" "abi-plugin.yaml:[0-9]+:[0-9]+: .*ABI 2.0" check "$data/abi-plugin.yaml"
+expect_error "plugin error" "injected error in drop" run -p none -o "$tmp/plugin-error" "$data/plugin-error.yaml"
+expect_error "plugin NaN" "NaN at point" run -p none -o "$tmp/plugin-nan" "$data/plugin-nan.yaml"
+
+if [ "$failures" -ne 0 ]; then
+  echo "cli: $failures failure(s)"
+  exit 1
+fi
+echo "cli: all checks passed"
