@@ -14,10 +14,10 @@ struct darcy {
 
 static const struct breach_param darcy_params[] = {
   {.name = "kozeny", .type = BREACH_PARAM_DOUBLE, .unit = "1", .def = "150",
-   .flags = BREACH_PARAM_MIN_EXCLUSIVE,
+   .min = 0, .max = INFINITY, .flags = BREACH_PARAM_MIN_EXCLUSIVE,
    .doc = "Kozeny-Carman constant C = 5 theta in k = n^3 D^2 / (C (1-n)^2)"},
   {.name = "permeability", .type = BREACH_PARAM_DOUBLE, .unit = "m^2",
-   .def = "0", .min = 0,
+   .def = "0", .min = 0, .max = INFINITY,
    .doc = "intrinsic permeability k where n < 1; 0: from n and D by "
           "Kozeny-Carman"},
   BREACH_PARAM_END,

@@ -15,6 +15,8 @@
  * Methods are called once per batch of points, not once per point. */
 #include <breach/plugin.h>
 
+#include <math.h>
+
 struct ergun {
   double c1; /* [1] viscous constant */
   double c2; /* [1] inertial constant */
@@ -22,10 +24,10 @@ struct ergun {
 
 static const struct breach_param ergun_params[] = {
   {.name = "viscous", .type = BREACH_PARAM_DOUBLE, .unit = "1", .def = "150",
-   .min = 0, .max = 0, .flags = BREACH_PARAM_MIN_EXCLUSIVE,
+   .min = 0, .max = INFINITY, .flags = BREACH_PARAM_MIN_EXCLUSIVE,
    .doc = "constant of the viscous term (Ergun 1952: 150)"},
   {.name = "inertial", .type = BREACH_PARAM_DOUBLE, .unit = "1",
-   .def = "1.75", .min = 0, .max = 0, .flags = BREACH_PARAM_MIN_EXCLUSIVE,
+   .def = "1.75", .min = 0, .max = INFINITY, .flags = BREACH_PARAM_MIN_EXCLUSIVE,
    .doc = "constant of the inertial term (Ergun 1952: 1.75)"},
   BREACH_PARAM_END,
 };

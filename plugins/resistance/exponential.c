@@ -13,6 +13,7 @@ struct exponential {
 
 static const struct breach_param exponential_params[] = {
   {.name = "gamma", .type = BREACH_PARAM_DOUBLE, .unit = "1", .min = 0,
+   .max = INFINITY,
    .doc = "coefficient [Pa/m per (m/s)^eta] (SI values; the unit depends on "
           "eta)"},
   {.name = "eta", .type = BREACH_PARAM_DOUBLE, .unit = "1", .def = "1.85",

@@ -11,6 +11,7 @@
  * where n = 1. */
 #include <breach/plugin.h>
 
+#include <math.h>
 #include <string.h>
 
 struct forchheimer {
@@ -22,8 +23,9 @@ struct forchheimer {
 
 static const struct breach_param forchheimer_params[] = {
   {.name = "alpha", .type = BREACH_PARAM_DOUBLE, .unit = "Pa s/m^2",
-   .min = 0, .doc = "linear coefficient at porosity n_ref"},
+   .min = 0, .max = INFINITY, .doc = "linear coefficient at porosity n_ref"},
   {.name = "beta", .type = BREACH_PARAM_DOUBLE, .unit = "kg/m^4", .min = 0,
+   .max = INFINITY,
    .doc = "quadratic coefficient at porosity n_ref"},
   {.name = "scaling", .type = BREACH_PARAM_CHOICE, .def = "ergun",
    .choices = "ergun|step",

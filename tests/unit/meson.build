@@ -31,6 +31,27 @@ unit_tests += {
   'resistance-eval' : files('resistance-eval.c'),
 }
 
+# Every resistance law on the plugin path through the same checks,
+# including the out-of-tree example, built here against this tree's headers
+# exactly as its own meson.build builds it against an installed breach.
+example_kozeny_carman = shared_module('resistance-kozeny-carman',
+  meson.project_source_root() / 'examples/plugins/kozeny-carman/kozeny-carman.c',
+  name_prefix : '',
+  include_directories : inc,
+  dependencies : [m_dep],
+  gnu_symbol_visibility : 'hidden')
+conformance_env = test_env
+conformance_env.set('BREACH_PLUGIN_PATH',
+                    plugin_build_dir + ':' + meson.current_build_dir())
+test('unit/resistance-conformance',
+  executable('unit-resistance-conformance', 'resistance-conformance.c',
+    dependencies : [test_common_dep],
+    export_dynamic : true),
+  suite : 'unit',
+  env : conformance_env,
+  depends : breach_plugin_targets + [example_kozeny_carman],
+  timeout : 120)
+
 foreach name, src : unit_tests
   test('unit/' + name,
     executable('unit-' + name, src,

@@ -1,0 +1,14 @@
+# Benchmarks: run time (and error, where there is one) by hand or with
+# `meson test --suite bench`; figures go into docs, not into assertions.
+
+bench_env = test_env
+
+# resistance laws
+test('bench/resistance',
+  executable('bench-resistance', 'resistance-bench.c',
+    dependencies : [test_common_dep],
+    export_dynamic : true),
+  suite : 'bench',
+  env : bench_env,
+  depends : breach_plugin_targets,
+  timeout : 300)
