@@ -47,6 +47,7 @@ static const struct symbol symbols[] = {
   {"L", 1e-3, {0, 3, 0, 0}, true},
   {"rad", 1.0, {0, 0, 0, 1}, true},
   {"deg", M_PI / 180.0, {0, 0, 0, 1}, false},
+  {"\xc2\xb0", M_PI / 180.0, {0, 0, 0, 1}, false}, /* the degree sign */
   {"%", 1e-2, {0, 0, 0, 0}, false},
   {"1", 1.0, {0, 0, 0, 0}, false},
 };

@@ -26,3 +26,4 @@ test('unit/cli', find_program('cli/cli.sh'),
   suite : 'unit',
   depends : breach_plugin_targets,
   timeout : 300)
+subdir('fuzz')

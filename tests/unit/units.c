@@ -55,6 +55,7 @@ int main(void)
   /* angles and plain numbers */
   T_CLOSE(factor(ctx, "deg", "rad"), M_PI / 180.0, tight);
   T_CLOSE(factor(ctx, "rad", "deg"), 180.0 / M_PI, 1e-12);
+  T_CLOSE(factor(ctx, "\xc2\xb0", "deg"), 1.0, 0.0);
   T_CLOSE(factor(ctx, "%", "1"), 0.01, tight);
   T_CLOSE(factor(ctx, "", "1"), 1.0, 0.0);
   T_CLOSE(factor(ctx, "m/m", ""), 1.0, 0.0);
