@@ -1,3 +1,274 @@
-/* placeholder: filled in as the kernel is written */
-#include <breach/plugin.h>
-typedef int breach_placeholder_mesh_locate_;
+/* Point location: a walk through element neighbours from a hint, then a
+ * uniform grid of bins over the bounding box, each bin listing the elements
+ * whose bounding box overlaps it. */
+#include "mesh.h"
+
+#include "ctx.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* [1] Target mean number of elements per bin.  An element's bounding box
+ * overlaps about 2^dim bins of its own size, so a bin then lists a handful
+ * of candidates: few enough to test them all, while the grid stays smaller
+ * than the mesh. */
+#define BINS_ELEMS_PER_BIN 2.0
+
+/* [1] A point is inside an element when no barycentric coordinate is below
+ * -LOCATE_BARY_TOL.  A point on a shared edge or face gets coordinates of
+ * order -1e-16 from rounding in either element; this tolerance (far above
+ * rounding, far below any mesh feature) makes sure one of them accepts it. */
+#define LOCATE_BARY_TOL 1e-10
+
+/* Neighbour steps a walk from the hint may take before falling back to the
+ * bins: a hint is meant to be near (the last position of a moving particle),
+ * and a long walk costs more than a bin lookup. */
+#define LOCATE_WALK_STEPS 32
+
+/* [1] Smallest extent of the box, as a fraction of its largest, used to
+ * size the bins: a mesh whose nodes are (nearly) coplanar in one direction
+ * still gets finite bins. */
+#define BINS_FLAT_FRACTION 1e-6
+
+struct breach_mesh_bins {
+  int dim;
+  int n[3];               /* bins per direction */
+  double lo[3], hi[3];    /* [m] bounding box */
+  double inv_h[3];        /* [1/m] bins per metre */
+  breach_idx *ptr;        /* CSR over bins, n[0] * n[1] * n[2] + 1 */
+  breach_idx *elem;
+  size_t n_bins;
+};
+
+void breach_mesh_bins_destroy(struct breach_mesh_bins **pbins)
+{
+  struct breach_mesh_bins *b = *pbins;
+  if (!b) return;
+  free(b->ptr);
+  free(b->elem);
+  free(b);
+  *pbins = NULL;
+}
+
+size_t breach_mesh_bins_bytes(const struct breach_mesh_bins *b)
+{
+  if (!b) return 0;
+  return sizeof *b + (b->n_bins + 1) * sizeof *b->ptr +
+         (size_t)b->ptr[b->n_bins] * sizeof *b->elem;
+}
+
+static int bin_coord(const struct breach_mesh_bins *b, int d, double x)
+{
+  double t = (x - b->lo[d]) * b->inv_h[d];
+  if (!(t > 0)) return 0; /* also NaN */
+  if (t >= b->n[d]) return b->n[d] - 1;
+  return (int)t;
+}
+
+/* Bin index range [i0, i1] per direction of an element's bounding box. */
+static void elem_bin_range(const struct breach_mesh *m,
+                           const struct breach_mesh_bins *b, breach_idx e,
+                           int *i0, int *i1)
+{
+  const int dim = m->dim, nv = dim + 1;
+  for (int d = 0; d < dim; d++) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (int j = 0; j < nv; j++) {
+      double x = m->x[(size_t)m->elem[(size_t)e * (size_t)nv + (size_t)j] * (size_t)dim + (size_t)d];
+      if (x < lo) lo = x;
+      if (x > hi) hi = x;
+    }
+    i0[d] = bin_coord(b, d, lo);
+    i1[d] = bin_coord(b, d, hi);
+  }
+  for (int d = dim; d < 3; d++) i0[d] = i1[d] = 0;
+}
+
+int breach_mesh_bins_build(breach_ctx *ctx, struct breach_mesh *m)
+{
+  breach_mesh_bins_destroy(&m->bins);
+  const int dim = m->dim;
+  struct breach_mesh_bins *b = breach_calloc(ctx, 1, sizeof *b);
+  if (!b) return BREACH_ERR_NOMEM;
+  b->dim = dim;
+  for (int d = 0; d < 3; d++) {
+    b->lo[d] = b->hi[d] = 0;
+    b->n[d] = 1;
+  }
+  for (int d = 0; d < dim; d++) {
+    b->lo[d] = INFINITY;
+    b->hi[d] = -INFINITY;
+  }
+  for (breach_idx i = 0; i < m->n_nodes; i++)
+    for (int d = 0; d < dim; d++) {
+      double x = m->x[(size_t)i * (size_t)dim + (size_t)d];
+      if (x < b->lo[d]) b->lo[d] = x;
+      if (x > b->hi[d]) b->hi[d] = x;
+    }
+  /* bins of equal edge h with about n_elems / BINS_ELEMS_PER_BIN of them */
+  double vol = 1, ext_max = 0;
+  for (int d = 0; d < dim; d++)
+    if (b->hi[d] - b->lo[d] > ext_max) ext_max = b->hi[d] - b->lo[d];
+  for (int d = 0; d < dim; d++) {
+    double ext = b->hi[d] - b->lo[d];
+    /* a flat direction (all nodes in a plane) still gets a finite size */
+    vol *= fmax(ext, BINS_FLAT_FRACTION * ext_max);
+  }
+  double target = fmax(1.0, m->n_elems / BINS_ELEMS_PER_BIN);
+  double h = pow(vol / target, 1.0 / dim);
+  size_t n_bins = 1;
+  for (int d = 0; d < dim; d++) {
+    double ext = b->hi[d] - b->lo[d];
+    double n = h > 0 ? ceil(ext / h) : 1;
+    /* each direction is capped so the grid never exceeds the target */
+    if (!(n >= 1)) n = 1;
+    if (n > target) n = target;
+    b->n[d] = (int)n;
+    b->inv_h[d] = ext > 0 ? b->n[d] / ext : 0;
+    n_bins *= (size_t)b->n[d];
+  }
+  b->n_bins = n_bins;
+  b->ptr = breach_calloc(ctx, n_bins + 1, sizeof *b->ptr);
+  if (!b->ptr) {
+    breach_mesh_bins_destroy(&b);
+    return BREACH_ERR_NOMEM;
+  }
+  size_t total = 0;
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    int i0[3], i1[3];
+    elem_bin_range(m, b, e, i0, i1);
+    for (int k = i0[2]; k <= i1[2]; k++)
+      for (int j = i0[1]; j <= i1[1]; j++)
+        for (int i = i0[0]; i <= i1[0]; i++) {
+          size_t bin = ((size_t)k * (size_t)b->n[1] + (size_t)j) * (size_t)b->n[0] + (size_t)i;
+          b->ptr[bin + 1]++;
+          total++;
+        }
+  }
+  if (total >= (size_t)INT32_MAX) {
+    breach_mesh_bins_destroy(&b);
+    return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "mesh too large for the "
+                        "point-location grid (%zu entries)", total);
+  }
+  for (size_t i = 0; i < n_bins; i++) b->ptr[i + 1] += b->ptr[i];
+  b->elem = breach_calloc(ctx, total, sizeof *b->elem);
+  breach_idx *fill = breach_calloc(ctx, n_bins, sizeof *fill);
+  if (!b->elem || !fill) {
+    free(fill);
+    breach_mesh_bins_destroy(&b);
+    return BREACH_ERR_NOMEM;
+  }
+  memcpy(fill, b->ptr, n_bins * sizeof *fill);
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    int i0[3], i1[3];
+    elem_bin_range(m, b, e, i0, i1);
+    for (int k = i0[2]; k <= i1[2]; k++)
+      for (int j = i0[1]; j <= i1[1]; j++)
+        for (int i = i0[0]; i <= i1[0]; i++) {
+          size_t bin = ((size_t)k * (size_t)b->n[1] + (size_t)j) * (size_t)b->n[0] + (size_t)i;
+          b->elem[fill[bin]++] = e;
+        }
+  }
+  free(fill);
+  m->bins = b;
+  return BREACH_OK;
+}
+
+/* Barycentric coordinates of x in element e. */
+static void barycentric(const struct breach_mesh *m, breach_idx e,
+                        const double *x, double *l)
+{
+  const int dim = m->dim, nv = dim + 1;
+  const breach_idx *v = &m->elem[(size_t)e * (size_t)nv];
+  const double *a = &m->x[(size_t)v[0] * (size_t)dim];
+  if (dim == 2) {
+    const double *b = &m->x[(size_t)v[1] * 2], *c = &m->x[(size_t)v[2] * 2];
+    double det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+    double px = x[0] - a[0], py = x[1] - a[1];
+    l[1] = (px * (c[1] - a[1]) - (c[0] - a[0]) * py) / det;
+    l[2] = ((b[0] - a[0]) * py - px * (b[1] - a[1])) / det;
+    l[0] = 1.0 - l[1] - l[2];
+    return;
+  }
+  const double *b = &m->x[(size_t)v[1] * 3], *c = &m->x[(size_t)v[2] * 3];
+  const double *d = &m->x[(size_t)v[3] * 3];
+  double u[3], w[3], z[3], p[3];
+  for (int i = 0; i < 3; i++) {
+    u[i] = b[i] - a[i];
+    w[i] = c[i] - a[i];
+    z[i] = d[i] - a[i];
+    p[i] = x[i] - a[i];
+  }
+  /* Cramer's rule on [u w z] l = p */
+#define DET3(A, B, C)                                                         \
+  ((A)[0] * ((B)[1] * (C)[2] - (B)[2] * (C)[1]) -                             \
+   (A)[1] * ((B)[0] * (C)[2] - (B)[2] * (C)[0]) +                             \
+   (A)[2] * ((B)[0] * (C)[1] - (B)[1] * (C)[0]))
+  double det = DET3(u, w, z);
+  l[1] = DET3(p, w, z) / det;
+  l[2] = DET3(u, p, z) / det;
+  l[3] = DET3(u, w, p) / det;
+#undef DET3
+  l[0] = 1.0 - l[1] - l[2] - l[3];
+}
+
+/* Index of the smallest coordinate. */
+static int min_coord(const double *l, int n)
+{
+  int k = 0;
+  for (int i = 1; i < n; i++)
+    if (l[i] < l[k]) k = i;
+  return k;
+}
+
+static breach_idx found(const double *l, int nv, double *bary, breach_idx e)
+{
+  if (bary) memcpy(bary, l, (size_t)nv * sizeof *l);
+  return e;
+}
+
+breach_idx breach_mesh_locate(const struct breach_mesh *m, const double *x,
+                              breach_idx hint, double *bary)
+{
+  if (!m || !m->bins || !m->e2e) return -1;
+  const int dim = m->dim, nv = dim + 1;
+  double l[4];
+  for (int d = 0; d < dim; d++)
+    if (!isfinite(x[d])) return -1;
+  if (hint >= 0 && hint < m->n_elems) {
+    breach_idx e = hint;
+    for (int step = 0; step < LOCATE_WALK_STEPS && e >= 0; step++) {
+      barycentric(m, e, x, l);
+      int k = min_coord(l, nv);
+      if (l[k] >= -LOCATE_BARY_TOL) return found(l, nv, bary, e);
+      /* leaving through the boundary may mean outside, or a concave
+       * domain: the bins decide */
+      e = m->e2e[(size_t)e * (size_t)nv + (size_t)k];
+    }
+  }
+  const struct breach_mesh_bins *b = m->bins;
+  int c[3] = {0, 0, 0};
+  for (int d = 0; d < dim; d++) {
+    double slack = LOCATE_BARY_TOL * (b->hi[d] - b->lo[d]);
+    if (x[d] < b->lo[d] - slack || x[d] > b->hi[d] + slack) return -1;
+    c[d] = bin_coord(b, d, x[d]);
+  }
+  size_t bin = ((size_t)c[2] * (size_t)b->n[1] + (size_t)c[1]) * (size_t)b->n[0] + (size_t)c[0];
+  /* the element with the largest smallest coordinate: inside if any is */
+  breach_idx best = -1;
+  double best_min = -INFINITY, best_l[4] = {0, 0, 0, 0};
+  for (breach_idx k = b->ptr[bin]; k < b->ptr[bin + 1]; k++) {
+    breach_idx e = b->elem[k];
+    barycentric(m, e, x, l);
+    double lmin = l[min_coord(l, nv)];
+    if (lmin >= 0) return found(l, nv, bary, e);
+    if (lmin > best_min) {
+      best_min = lmin;
+      best = e;
+      memcpy(best_l, l, sizeof l);
+    }
+  }
+  if (best >= 0 && best_min >= -LOCATE_BARY_TOL) return found(best_l, nv, bary, best);
+  return -1;
+}

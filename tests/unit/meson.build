@@ -16,6 +16,10 @@ unit_tests += {
 }
 
 # mesh
+unit_tests += {
+  'mesh-topology' : files('mesh-topology.c'),
+  'mesh-locate' : files('mesh-locate.c'),
+}
 
 # fields, output, checkpoints
 unit_tests += {
