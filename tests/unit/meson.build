@@ -44,12 +44,22 @@ example_kozeny_carman = shared_module('resistance-kozeny-carman',
   include_directories : inc,
   dependencies : [m_dep],
   gnu_symbol_visibility : 'hidden')
+# libmatheval (used by `custom`) is linked into the test so that it stays
+# loaded when the plugins are closed: its parser's buffers are then still
+# reachable at exit.  The nodes its parser leaks on a syntax error (which the
+# test provokes on purpose) are suppressed by function name, which needs the
+# slow unwinder (libmatheval has no frame pointers).
 conformance_env = test_env
 conformance_env.set('BREACH_PLUGIN_PATH',
                     plugin_build_dir + ':' + meson.current_build_dir())
+conformance_env.set('ASAN_OPTIONS',
+                    'detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0')
+conformance_env.set('LSAN_OPTIONS', 'suppressions=' +
+                    meson.current_source_dir() / 'lsan-matheval.supp')
 test('unit/resistance-conformance',
   executable('unit-resistance-conformance', 'resistance-conformance.c',
-    dependencies : [test_common_dep],
+    dependencies : [test_common_dep, matheval_dep],
+    link_args : ['-Wl,--no-as-needed'],
     export_dynamic : true),
   suite : 'unit',
   env : conformance_env,
