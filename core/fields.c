@@ -23,6 +23,9 @@
 #define PARTICLE_INITIAL_CAPACITY 256
 /* [values] below this size a parallel region costs more than the scan. */
 #define SCAN_PARALLEL_MIN 65536
+/* [values] the scan tests a block without branching (so it vectorises) and
+ * looks for the index only in a block that holds a bad value. */
+#define SCAN_BLOCK 1024
 
 struct declaration {
   char *who;
@@ -607,13 +610,22 @@ int breach_field_check_finite(breach_ctx *ctx, const struct breach_mesh *mesh,
                who_or_kernel(who), field->name);
   long n = (long)breach_field_count(field) * field->ncomp;
   long bad = n;
+  long n_blocks = (n + SCAN_BLOCK - 1) / SCAN_BLOCK;
   int threads = breach_ctx_threads(ctx);
   if (threads <= 0) threads = omp_get_max_threads();
   /* the smallest bad index, whatever the thread count */
 #pragma omp parallel for reduction(min : bad) num_threads(threads) \
-    if (n >= SCAN_PARALLEL_MIN)
-  for (long i = 0; i < n; i++)
-    if (!isfinite(d[i]) && i < bad) bad = i;
+    schedule(static) if (n >= SCAN_PARALLEL_MIN)
+  for (long b = 0; b < n_blocks; b++) {
+    long lo = b * SCAN_BLOCK, hi = lo + SCAN_BLOCK < n ? lo + SCAN_BLOCK : n;
+    bool any = false;
+    for (long i = lo; i < hi; i++) any |= !isfinite(d[i]);
+    for (long i = lo; any && i < hi; i++)
+      if (!isfinite(d[i])) {
+        if (i < bad) bad = i;
+        break;
+      }
+  }
   if (bad == n) return BREACH_OK;
 
   breach_idx e = (breach_idx)(bad / field->ncomp);
