@@ -491,6 +491,11 @@ static int parse_section(breach_output *out, const breach_snode *section)
   static const char *const keys[] = {"dir", "every", "times", "fields",
                                      "particles", "probes", NULL};
   BREACH_CALL(breach_snode_check_keys(ctx, section, keys, "output"));
+  /* dir, every and times belong to the run and the scheduler, which may not
+   * read them (a --output-dir override): the section is validated here, so
+   * mark them as known for breach_scene_check_unused */
+  if (section)
+    for (size_t i = 0; i < 3; i++) breach_snode_get(section, keys[i]);
   const breach_snode *fields = section ? breach_snode_get(section, "fields")
                                        : NULL;
   if (fields)

@@ -151,6 +151,8 @@ static void test_write(breach_ctx *ctx, struct world *w, const char *dir)
     breach_scene_destroy(&s);
     return;
   }
+  /* dir and every are the run's, but the section counts as read */
+  T_OK(ctx, breach_scene_check_unused(ctx, s));
   T_OK(ctx, breach_output_write(out, 0.0));
   breach_field_data(w->pressure, 0)[2] = 1.0 / 3.0;
   T_OK(ctx, breach_output_write(out, 0.5));
