@@ -463,7 +463,7 @@ static int parse_probe(breach_output *out, struct probe *p,
   const breach_snode *points = breach_snode_get(node, "points");
   const breach_snode *line = breach_snode_get(node, "line");
   BREACH_CHECK(!points != !line, ctx, BREACH_ERR_INPUT,
-               "%s: probe '%s': give either points or line", 
+               "%s: probe '%s': give either points or line",
                breach_snode_where(node), p->name);
   if (line) return parse_line(out, p, line);
   BREACH_CHECK(breach_snode_kind(points) == BREACH_SNODE_SEQ &&
