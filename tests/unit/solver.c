@@ -126,12 +126,38 @@ static void test_kind(breach_ctx *ctx, enum breach_solver_kind kind,
   breach_csr_destroy(&A);
 }
 
+/* KLU refactorisation keeps the old pivot order; values that make that
+ * order unstable must trigger a fresh pivoting factorisation. */
+static void test_klu_repivot(breach_ctx *ctx)
+{
+  static const breach_idx ptr[] = {0, 2, 4}, adj[] = {0, 1, 0, 1};
+  struct breach_csr *A = NULL;
+  T_OK(ctx, breach_csr_create_from_graph(ctx, 2, ptr, adj, 1, &A));
+  double good[4] = {1.0, 0.1, 0.1, 1.0}, bad[4] = {1e-14, 1.0, 1.0, 1.0};
+  memcpy(A->val, good, sizeof good);
+  breach_solver *s = NULL;
+  T_OK(ctx, breach_solver_create(ctx, BREACH_SOLVER_KLU, A, &s));
+  T_OK(ctx, breach_solver_factor(s, A));
+  memcpy(A->val, bad, sizeof bad);
+  T_OK(ctx, breach_solver_factor(s, A));
+  /* with the old pivot 1e-14 the first unknown loses ~14 digits */
+  const double xe[2] = {0.3, 0.7};
+  double b[2], x[2];
+  breach_csr_matvec(A, xe, b);
+  T_OK(ctx, breach_solver_solve(s, b, x));
+  T_CLOSE(x[0], xe[0], 1e-12);
+  T_CLOSE(x[1], xe[1], 1e-12);
+  breach_solver_destroy(&s);
+  breach_csr_destroy(&A);
+}
+
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
   test_kind(ctx, BREACH_SOLVER_CHOLMOD, "CHOLMOD", 0.0);
   test_kind(ctx, BREACH_SOLVER_KLU, "KLU", 0.3);
   test_kind(ctx, BREACH_SOLVER_UMFPACK, "UMFPACK", 0.3);
+  test_klu_repivot(ctx);
 
   breach_solver *s = NULL;
   T_ERR(ctx, breach_solver_create(ctx, (enum breach_solver_kind)9, NULL, &s),
