@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "ctx.h"
 
@@ -169,6 +170,9 @@ static int convert_plugin(breach_ctx *ctx, const struct breach_param *p,
                           struct value *v, const char *owner,
                           breach_instance_maker maker, void *user)
 {
+  /* an optional plugin (default "") may be left empty: no instance */
+  if (breach_snode_kind(v->node) == BREACH_SNODE_NULL && p->def && !*p->def)
+    return BREACH_OK;
   BREACH_CALL(breach_snode_plugin_name(ctx, v->node, &v->s));
   BREACH_CHECK(maker, ctx, BREACH_ERR_INTERNAL, "%s: %s: no way to create "
                "the %s '%s' here", breach_snode_where(v->node), owner,
@@ -264,9 +268,15 @@ static int check_unknown(breach_ctx *ctx, const struct breach_param *schema,
     bool known = false;
     for (size_t j = 0; j < n && !known; j++) known = strcmp(key, schema[j].name) == 0;
     if (known) continue;
-    /* the key that named this plugin ({law: ergun, ...}) is not a parameter */
+    /* the key that named this plugin ({law: ergun, ...}) is not a parameter;
+     * it was marked by breach_snode_plugin_name, or it names the owner */
     const breach_snode *value = breach_snode_at(map, i);
     if (breach_snode_is_selector(value)) continue;
+    const char *text = breach_snode_text(value);
+    if (text && strcmp(text, owner) == 0 &&
+        (strcmp(key, "law") == 0 || strcmp(key, "plugin") == 0 ||
+         strcmp(key, "name") == 0))
+      continue;
     const breach_snode *key_node = breach_snode_key_node(map, i);
     const char *names[MESSAGE_PART_BYTES / 2];
     size_t nn = 0;
@@ -305,6 +315,10 @@ void breach_params_destroy(breach_params **pp,
 static void release_instances(breach_params *p, breach_instance_maker maker,
                               void *user)
 {
+  /* the failure being reported must survive whatever the releases log */
+  char why[MESSAGE_PART_BYTES * 2];
+  snprintf(why, sizeof why, "%s", breach_error_message(p->ctx));
+  int code = breach_error_code(p->ctx);
   for (size_t i = 0; i < p->n; i++) {
     struct value *v = &p->v[i];
     enum breach_kind kind = BREACH_KIND_RESISTANCE;
@@ -313,6 +327,17 @@ static void release_instances(breach_params *p, breach_instance_maker maker,
     maker(user, kind, NULL, &v->inst);
     v->inst = NULL;
   }
+  BREACH_ERROR(p->ctx, code, "%s", why);
+}
+
+/* A schema may default a number to "inf" or "-inf" (no limit, never),
+ * which a scene value cannot be: a user writes finite numbers only. */
+static bool default_infinity(const char *def, double *out)
+{
+  bool negative = def[0] == '-';
+  if (strcasecmp(def + (negative || def[0] == '+'), "inf") != 0) return false;
+  *out = negative ? -INFINITY : INFINITY;
+  return true;
 }
 
 /* msg past "prefix: ", or msg itself. */
@@ -352,7 +377,10 @@ static int fill_value(breach_params *p, size_t i, const breach_snode *map,
                               &v->def);
   if (rc == BREACH_OK) {
     v->node = breach_scene_root(v->def);
-    rc = convert(ctx, s, v, p->owner, maker, user);
+    if (s->type == BREACH_PARAM_DOUBLE && default_infinity(s->def, &v->d))
+      rc = check_range(ctx, s, v->node, p->owner, s->name, v->d);
+    else
+      rc = convert(ctx, s, v, p->owner, maker, user);
   }
   if (rc == BREACH_OK || rc == BREACH_ERR_NOMEM) return rc;
   /* the default's own location and names say nothing new here */

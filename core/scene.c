@@ -549,7 +549,7 @@ int breach_snode_plugin_name(breach_ctx *ctx, const breach_snode *node,
   BREACH_CHECK(node->kind == BREACH_SNODE_MAP, ctx, BREACH_ERR_INPUT,
                "%s: expected a plugin name or a map with 'law: <name>'",
                node->where);
-  static const char *const selectors[] = {"law", "name"};
+  static const char *const selectors[] = {"law", "plugin", "name"};
   for (size_t k = 0; k < sizeof selectors / sizeof selectors[0]; k++) {
     breach_snode *v = (breach_snode *)breach_snode_get(node, selectors[k]);
     if (!v) continue;

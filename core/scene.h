@@ -39,7 +39,8 @@ int breach_unit_factor(breach_ctx *ctx, const char *from, const char *to,
                        double *factor);
 
 /* The plugin a PLUGIN-parameter value names: a scalar ("ergun") or a map
- * whose key `law` (else `name`) gives it ({law: ergun, diameter: 0.03}).
+ * whose key `law` (else `plugin`, else `name`) gives it
+ * ({law: ergun, diameter: 0.03}).
  * That key is marked as the map's selector: breach_params_create and
  * breach_snode_check_keys skip it, so the rest of the map can be validated
  * against the named plugin's schema. */
@@ -61,8 +62,12 @@ typedef int (*breach_instance_maker)(void *user, enum breach_kind kind,
 
 /* Validate `map` (may be NULL: all defaults) against `schema`, fill
  * defaults, convert units and angles.  `owner` names the plugin instance in
- * messages.  Unknown keys are errors with a suggestion.  PLUGIN parameters
- * are created through `maker`. */
+ * messages.  Unknown keys are errors with a suggestion, except the key that
+ * names the plugin (see breach_snode_plugin_name; also a `law`, `plugin` or
+ * `name` key whose value is `owner`).  PLUGIN parameters are created
+ * through `maker`; a PLUGIN whose default is "" is optional (an empty
+ * value: no instance).  A DOUBLE default may be "inf" or "-inf" (no
+ * limit); scene values must be finite. */
 int breach_params_create(breach_ctx *ctx, const struct breach_param *schema,
                          const breach_snode *map, const char *owner,
                          breach_instance_maker maker, void *maker_user,

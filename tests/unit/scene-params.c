@@ -349,6 +349,53 @@ static void test_schema_errors(breach_ctx *ctx)
   T_CHECK(p == NULL);
 }
 
+/* Schema defaults that a scene cannot write: no limit, no plugin. */
+static void test_special_defaults(breach_ctx *ctx, struct maker *m)
+{
+  static const struct breach_param schema[] = {
+    {"max_dt", BREACH_PARAM_DOUBLE, "s", "inf", 0, INFINITY,
+     BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "largest step"},
+    {"floor", BREACH_PARAM_DOUBLE, "m", "-inf", 0, 0, 0, NULL, 0, "lowest"},
+    {"law", BREACH_PARAM_PLUGIN, NULL, "", 0, 0, 0, "resistance", 0,
+     "an optional law"},
+    BREACH_PARAM_END,
+  };
+  breach_params *p = NULL;
+  T_OK(ctx, breach_params_create(ctx, schema, NULL, "decay", make_ergun, m, &p));
+  T_CHECK(isinf(breach_param_double(p, "max_dt")) &&
+          breach_param_double(p, "max_dt") > 0);
+  T_CHECK(isinf(breach_param_double(p, "floor")) &&
+          breach_param_double(p, "floor") < 0);
+  T_CHECK(breach_param_instance(p, "law") == NULL);
+  breach_params_destroy(&p, unmake);
+
+  breach_scene *s = parse(ctx, "max_dt: 2 ms\nlaw:\n");
+  T_OK(ctx, breach_params_create(ctx, schema, breach_scene_root(s), "decay",
+                                 make_ergun, m, &p));
+  T_CLOSE(breach_param_double(p, "max_dt"), 2e-3, 0.0);
+  T_CHECK(breach_param_instance(p, "law") == NULL);
+  breach_params_destroy(&p, unmake);
+  breach_scene_destroy(&s);
+
+  s = parse(ctx, "max_dt: inf\n");
+  T_ERR(ctx, breach_params_create(ctx, schema, breach_scene_root(s), "decay",
+                                  make_ergun, m, &p),
+        BREACH_ERR_INPUT, "scene.yaml:1:9: decay: max_dt: 'inf' is not a "
+        "finite number");
+  breach_scene_destroy(&s);
+
+  /* a map that names its own plugin, read without breach_snode_plugin_name */
+  s = parse(ctx, "law: ergun\ndiameter: 1 cm\n");
+  T_OK(ctx, breach_params_create(ctx, ergun_schema, breach_scene_root(s),
+                                 "ergun", NULL, NULL, &p));
+  T_CLOSE(breach_param_double(p, "diameter"), 0.01, 1e-17);
+  breach_params_destroy(&p, NULL);
+  T_ERR(ctx, breach_params_create(ctx, ergun_schema, breach_scene_root(s),
+                                  "darcy", NULL, NULL, &p),
+        BREACH_ERR_INPUT, "scene.yaml:1:1: darcy: unknown parameter 'law'");
+  breach_scene_destroy(&s);
+}
+
 static void test_markdown(void)
 {
   char *buf = NULL;
@@ -386,6 +433,7 @@ int main(void)
   test_given(ctx, &m);
   test_errors(ctx, &m);
   test_schema_errors(ctx);
+  test_special_defaults(ctx, &m);
   test_markdown();
   breach_ctx_destroy(&ctx);
   return t_done("scene-params");

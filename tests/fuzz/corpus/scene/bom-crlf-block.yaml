@@ -1,0 +1,6 @@
+﻿diameter: 3 cm
+label: |
+  two
+  lines
+scheme: >-
+  euler

@@ -1,0 +1,3 @@
+# uµ
+    pgi: vsco-r
+    lip: yes
