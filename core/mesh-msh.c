@@ -224,8 +224,8 @@ static int check_count(struct reader *r, int64_t n, size_t min_bytes,
                        const char *what)
 {
   if ((uint64_t)n > remaining(r) / min_bytes || n >= INT32_MAX)
-    return fail(r, "%s %" PRId64 " is more than the rest of the file can hold",
-                what, n);
+    return fail(r, "%s %" PRId64 " is more than the rest of the file can hold "
+                "(corrupt or truncated file)", what, n);
   return BREACH_OK;
 }
 
@@ -646,6 +646,12 @@ static int read_all(struct reader *r)
       if (strncmp(buf, "$End", 4) == 0) return fail(r, "unexpected %.40s", buf);
       BREACH_CALL(skip_section(r, buf));
       continue;
+    }
+    /* binary data start right after the header line's newline */
+    if (r->binary && r->p < r->end && *r->p == '\r') r->p++;
+    if (r->binary && r->p < r->end && *r->p == '\n') {
+      r->p++;
+      r->line++;
     }
     if (strcmp(buf, "$MeshFormat") == 0) {
       if (have_format) return fail(r, "second $MeshFormat");

@@ -19,6 +19,8 @@ unit_tests += {
 unit_tests += {
   'mesh-topology' : files('mesh-topology.c'),
   'mesh-locate' : files('mesh-locate.c'),
+  'mesh-msh' : files('mesh-msh.c'),
+  'mesh-mdpa' : files('mesh-mdpa.c'),
 }
 
 # fields, output, checkpoints

@@ -1,0 +1,10 @@
+// unit square with a rockfill block inside, physical groups for regions and sides
+lc = 0.25;
+Point(1) = {0, 0, 0, lc}; Point(2) = {1, 0, 0, lc};
+Point(3) = {1, 1, 0, lc}; Point(4) = {0, 1, 0, lc};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4};
+Plane Surface(1) = {1};
+Physical Surface("water", 5) = {1};
+Physical Curve("bottom", 1) = {1};
+Physical Curve("walls", 2) = {2, 4};
