@@ -428,26 +428,18 @@ int breach_instance_create(breach_ctx *ctx, enum breach_kind kind,
 {
   *inst = NULL;
   const char *kname = breach_kind_name(kind);
-  const breach_snode *name_node = node;
-  const breach_snode *params = NULL;
-  if (breach_snode_kind(node) == BREACH_SNODE_MAP) {
-    const char *key = (kind == BREACH_KIND_RESISTANCE ||
-                       kind == BREACH_KIND_CONSTITUTIVE) ? "law" : "plugin";
-    name_node = breach_snode_get(node, key);
-    BREACH_CHECK(name_node, ctx, BREACH_ERR_INPUT, "%s: a %s is written as a "
-                 "name or as a map with '%s: <name>' and its parameters",
-                 breach_snode_where(node), kname, key);
-    params = node;
-  }
-  const char *name = breach_snode_text(name_node);
+  const char *name = NULL;
+  BREACH_CALL(breach_snode_plugin_name(ctx, node, &name));
+  const breach_snode *params =
+      breach_snode_kind(node) == BREACH_SNODE_MAP ? node : NULL;
   BREACH_CHECK(name && *name, ctx, BREACH_ERR_INPUT, "%s: expected the name "
-               "of a %s plugin", breach_snode_where(name_node), kname);
+               "of a %s plugin", breach_snode_where(node), kname);
   const struct breach_plugin *plugin;
   int rc = breach_registry_load(ctx, kind, name, &plugin);
   if (rc) {
     char msg[1024];
     snprintf(msg, sizeof msg, "%s", breach_error_message(ctx));
-    return BREACH_ERROR(ctx, rc, "%s: %s", breach_snode_where(name_node), msg);
+    return BREACH_ERROR(ctx, rc, "%s: %s", breach_snode_where(node), msg);
   }
   return breach_instance_create_from(ctx, plugin, params, name, inst);
 }

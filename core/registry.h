@@ -39,8 +39,8 @@ enum breach_kind breach_kind_from_name(const char *name);
 
 /* Create an instance of a plugin of `kind` described by a scene node:
  * either a scalar naming the plugin, or a map with the name under `law`
- * (resistance, constitutive) or `plugin` and the plugin's parameters beside
- * it.  Parameters are validated against the plugin's schema; for
+ * (or `plugin`, `name`: see breach_snode_plugin_name) and the plugin's
+ * parameters beside it.  Parameters are validated against the plugin's schema; for
  * resistance and constitutive plugins, `init` is called. */
 int breach_instance_create(breach_ctx *ctx, enum breach_kind kind,
                            const breach_snode *node,

@@ -86,12 +86,19 @@ static int stable_dt(breach_run *run, double *dt)
   return BREACH_OK;
 }
 
-static int report_failure(breach_run *run, int rc, const char *who)
+/* A fatal status from a module or transfer: keep its message and say who
+ * failed and when. */
+static int report_failure(breach_run *run, int rc, const char *who, double t)
 {
   breach_ctx *ctx = run->ctx;
-  if (!breach_error_code(ctx))
-    BREACH_ERROR(ctx, rc, "%s failed at t = %g s (%s)", who, run->clock.t,
-                 breach_status_text(rc));
+  char msg[1024];
+  snprintf(msg, sizeof msg, "%s", breach_error_code(ctx)
+                                      ? breach_error_message(ctx)
+                                      : breach_status_text(rc));
+  int code = breach_error_code(ctx) ? breach_error_code(ctx) : rc;
+  breach_error_set(ctx, code < 0 ? code : BREACH_ERR_SOLVER, __FILE__,
+                   __LINE__, __func__, "%s failed in the step from t = %g s: "
+                   "%s", who, t, msg);
   return rc < 0 ? rc : BREACH_ERR_SOLVER;
 }
 
@@ -113,7 +120,7 @@ static int attempt(breach_run *run, double dt, char *why, size_t why_size)
         snprintf(why, why_size, "module '%s' rejected the step", mod->name);
         return BREACH_RETRY;
       }
-      if (rc < 0) return report_failure(run, rc, mod->name);
+      if (rc < 0) return report_failure(run, rc, mod->name, mod->t_last);
       for (size_t f = 0; f < breach_fields_count(run->fields); f++) {
         breach_field *field = breach_fields_at(run->fields, f);
         if (!(breach_field_access(field) & BREACH_FIELD_WRITE)) continue;
@@ -135,7 +142,7 @@ static int attempt(breach_run *run, double dt, char *why, size_t why_size)
         snprintf(why, why_size, "transfer '%s' rejected the step", tr->name);
         return BREACH_RETRY;
       }
-      if (rc < 0) return report_failure(run, rc, tr->name);
+      if (rc < 0) return report_failure(run, rc, tr->name, run->clock.t);
     }
   }
   return BREACH_OK;
@@ -148,7 +155,7 @@ static int rollback(breach_run *run)
     struct run_module *mod = &run->modules[i];
     if (!mod->advanced || !mod->m->rollback) continue;
     int rc = mod->m->rollback(mod->inst->state, mod->t_last);
-    if (rc) return report_failure(run, rc, mod->name);
+    if (rc) return report_failure(run, rc, mod->name, mod->t_last);
   }
   return BREACH_OK;
 }
@@ -164,7 +171,7 @@ static int accept(breach_run *run, double t_new)
       mod->since = 0;
       if (mod->m->accept) {
         int rc = mod->m->accept(mod->inst->state, t_new);
-        if (rc) return report_failure(run, rc, mod->name);
+        if (rc) return report_failure(run, rc, mod->name, run->clock.t);
       }
     } else {
       mod->since++;

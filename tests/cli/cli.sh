@@ -3,7 +3,7 @@
 # bad input of tests/data/bad gets exactly one error line with its location
 # and exit status 1.  Usage: cli.sh BREACH_BINARY
 set -u
-breach=$1
+breach=$(readlink -f "$1")
 data=${BREACH_TEST_DATA:?}/bad
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -71,7 +71,7 @@ int main(void)
     "c: {law: test-faulty, fail_init: true}\n"
     "d: {law: test-faulty, fault: eror}\n"
     "e: {fault: nan}\n"
-    "f: {law: ergun, diameter: 0.035}\n");
+    "f: {law: ergun, viscous: 180}\n");
   if (root) {
     struct breach_instance *inst = NULL;
     T_OK(ctx, breach_instance_create(ctx, BREACH_KIND_RESISTANCE,
@@ -106,7 +106,7 @@ int main(void)
           BREACH_ERR_INPUT, "test.yaml:4:");
     T_ERR(ctx, breach_instance_create(ctx, BREACH_KIND_RESISTANCE,
                                       breach_snode_get(root, "e"), &inst),
-          BREACH_ERR_INPUT, "'law: <name>'");
+          BREACH_ERR_INPUT, "add 'law: <name>'");
     T_OK(ctx, breach_instance_create(ctx, BREACH_KIND_RESISTANCE,
                                      breach_snode_get(root, "f"), &inst));
     breach_instance_destroy(&inst);

@@ -1,6 +1,7 @@
 /* Scheduler end to end with the test-decay module: exactness through
  * rejections and retries, NaN traps, fatal failures, sub-cycling,
  * checkpoint and restart bit for bit, interruption, and scene errors. */
+#include "ctx.h"
 #include "fields.h"
 #include "run.h"
 #include "test.h"
