@@ -63,6 +63,7 @@ struct names {
 
 struct geo {
   breach_ctx *ctx;
+  const char *where;       /* scene location of the geometry, for messages */
   int dim;
   double size;             /* [m] default target size */
   double tol;              /* [m] */
@@ -387,13 +388,13 @@ static int read_boundaries_2d(struct geo *g, const breach_snode *list)
 /* ------------------------------------------------------------------------ */
 /* Gmsh */
 
-static int gmsh_error(breach_ctx *ctx, const char *what)
+static int gmsh_error(const struct geo *g, const char *what)
 {
   char *msg = NULL;
   int ierr = 0;
   gmshLoggerGetLastError(&msg, &ierr);
-  int rc = BREACH_ERROR(ctx, BREACH_ERR_EXTERNAL, "gmsh: %s failed%s%s", what,
-                        msg && *msg ? ": " : "", msg ? msg : "");
+  int rc = BREACH_ERROR(g->ctx, BREACH_ERR_EXTERNAL, "%s: gmsh: %s failed%s%s",
+                        g->where, what, msg && *msg ? ": " : "", msg ? msg : "");
   gmshFree(msg);
   return rc;
 }
@@ -403,7 +404,7 @@ static int gmsh_error(breach_ctx *ctx, const char *what)
   do {                                                                        \
     ierr = 0;                                                                 \
     call;                                                                     \
-    if (ierr) return gmsh_error(g->ctx, what);                                \
+    if (ierr) return gmsh_error(g, what);                                \
   } while (0)
 
 static int gmsh_build_2d(struct geo *g)
@@ -428,7 +429,7 @@ static int gmsh_build_2d(struct geo *g)
     ierr = 0;
     int loop = gmshModelGeoAddCurveLoop(curves, (size_t)p->n, -1, 0, &ierr);
     free(curves);
-    if (ierr) return gmsh_error(g->ctx, "adding a curve loop");
+    if (ierr) return gmsh_error(g, "adding a curve loop");
     GMSH_TRY("adding a surface", p->surface = gmshModelGeoAddPlaneSurface(&loop, 1, -1, &ierr));
   }
   GMSH_TRY("synchronising", gmshModelGeoSynchronize(&ierr));
@@ -441,7 +442,7 @@ static int gmsh_build_2d(struct geo *g)
     ierr = 0;
     gmshModelAddPhysicalGroup(2, tags, n, r, &ierr);
     free(tags);
-    if (ierr) return gmsh_error(g->ctx, "adding a physical group");
+    if (ierr) return gmsh_error(g, "adding a physical group");
     GMSH_TRY("naming a physical group",
              gmshModelSetPhysicalName(2, r, g->regions.name[r - 1], &ierr));
   }
@@ -454,7 +455,7 @@ static int gmsh_build_2d(struct geo *g)
     ierr = 0;
     gmshModelAddPhysicalGroup(1, tags, n, b, &ierr);
     free(tags);
-    if (ierr) return gmsh_error(g->ctx, "adding a physical group");
+    if (ierr) return gmsh_error(g, "adding a physical group");
     GMSH_TRY("naming a physical group",
              gmshModelSetPhysicalName(1, b, g->boundaries.name[b - 1], &ierr));
   }
@@ -501,7 +502,7 @@ static int gmsh_build_3d(struct geo *g, const breach_snode *boxes,
       vol[2 * k] = 3;
       vol[2 * k + 1] = gmshModelOccAddBox(lo[0], lo[1], lo[2], hi[0] - lo[0],
                                           hi[1] - lo[1], hi[2] - lo[2], -1, &ierr);
-      if (ierr) rc = gmsh_error(ctx, "adding a box");
+      if (ierr) rc = gmsh_error(g, "adding a box");
       diag = fmax(diag, sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
                              (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                              (hi[2] - lo[2]) * (hi[2] - lo[2])));
@@ -514,12 +515,12 @@ static int gmsh_build_3d(struct geo *g, const breach_snode *boxes,
     int ierr = 0;
     gmshModelOccFragment(vol, 2, vol + 2, 2 * (nb - 1), &out, &n_out, &map, &map_n,
                          &map_nn, -1, 1, 1, &ierr);
-    if (ierr) rc = gmsh_error(ctx, "fragmenting the boxes");
+    if (ierr) rc = gmsh_error(g, "fragmenting the boxes");
   }
   if (rc == BREACH_OK) {
     int ierr = 0;
     gmshModelOccSynchronize(&ierr);
-    if (ierr) rc = gmsh_error(ctx, "synchronising");
+    if (ierr) rc = gmsh_error(g, "synchronising");
   }
   /* region and size of each resulting volume */
   int *vtags = NULL, *vreg = NULL;
@@ -553,7 +554,7 @@ static int gmsh_build_3d(struct geo *g, const breach_snode *boxes,
     int dt[2] = {3, vtags[i]}, *pts = NULL, ierr = 0;
     size_t n_pts = 0;
     gmshModelGetBoundary(dt, 2, &pts, &n_pts, 0, 0, 1, &ierr);
-    if (ierr) rc = gmsh_error(ctx, "listing box points");
+    if (ierr) rc = gmsh_error(g, "listing box points");
     for (size_t j = 0; j + 1 < n_pts && rc == BREACH_OK; j += 2) {
       size_t q = 0;
       while (q < np && ptag[q] != pts[j + 1]) q++;
@@ -579,7 +580,7 @@ static int gmsh_build_3d(struct geo *g, const breach_snode *boxes,
   for (size_t q = 0; q < np && rc == BREACH_OK; q++) {
     int p[2] = {0, ptag[q]}, ierr = 0;
     gmshModelMeshSetSize(p, 2, psize[q], &ierr);
-    if (ierr) rc = gmsh_error(ctx, "setting a mesh size");
+    if (ierr) rc = gmsh_error(g, "setting a mesh size");
   }
   free(ptag);
   free(psize);
@@ -596,7 +597,7 @@ static int gmsh_build_3d(struct geo *g, const breach_snode *boxes,
     if (n) gmshModelAddPhysicalGroup(3, tags, n, r, &ierr);
     if (!ierr && n) gmshModelSetPhysicalName(3, r, g->regions.name[r - 1], &ierr);
     free(tags);
-    if (ierr) rc = gmsh_error(ctx, "adding a physical group");
+    if (ierr) rc = gmsh_error(g, "adding a physical group");
   }
   gmshFree(out);
   for (size_t k = 0; k < map_nn; k++) gmshFree(map[k]);
@@ -639,7 +640,7 @@ static int read_boundaries_3d(struct geo *g, const breach_snode *list)
   int *surf = NULL, ierr = 0;
   size_t n_surf = 0;
   gmshModelGetEntities(&surf, &n_surf, 2, &ierr);
-  if (ierr) return gmsh_error(ctx, "listing surfaces");
+  if (ierr) return gmsh_error(g, "listing surfaces");
   /* outer surfaces: those bounding one volume only */
   int *outer = breach_calloc(ctx, n_surf / 2 + 1, sizeof *outer);
   int *btag = breach_calloc(ctx, n_surf / 2 + 1, sizeof *btag);
@@ -649,7 +650,7 @@ static int read_boundaries_3d(struct geo *g, const breach_snode *list)
     int *up = NULL, *down = NULL;
     size_t n_up = 0, n_down = 0;
     gmshModelGetAdjacencies(2, surf[j + 1], &up, &n_up, &down, &n_down, &ierr);
-    if (ierr) rc = gmsh_error(ctx, "listing adjacencies");
+    if (ierr) rc = gmsh_error(g, "listing adjacencies");
     else if (n_up == 1) outer[n_outer++] = surf[j + 1];
     gmshFree(up);
     gmshFree(down);
@@ -704,7 +705,7 @@ static int read_boundaries_3d(struct geo *g, const breach_snode *list)
     gmshModelAddPhysicalGroup(2, tags, n, b, &ierr);
     if (!ierr) gmshModelSetPhysicalName(2, b, g->boundaries.name[b - 1], &ierr);
     free(tags);
-    if (ierr) rc = gmsh_error(ctx, "adding a physical group");
+    if (ierr) rc = gmsh_error(g, "adding a physical group");
   }
   free(outer);
   free(btag);
@@ -720,12 +721,12 @@ static int take_group(struct geo *g, int dim, int tag, int type, int nv,
   int *ents = NULL, ierr = 0;
   size_t n_ents = 0;
   gmshModelGetEntitiesForPhysicalGroup(dim, tag, &ents, &n_ents, &ierr);
-  if (ierr) return gmsh_error(g->ctx, "listing a physical group");
+  if (ierr) return gmsh_error(g, "listing a physical group");
   int rc = BREACH_OK;
   for (size_t k = 0; k < n_ents && rc == BREACH_OK; k++) {
     size_t *et = NULL, *nt = NULL, n_et = 0, n_nt = 0;
     gmshModelMeshGetElementsByType(type, &et, &n_et, &nt, &n_nt, ents[k], 0, 1, &ierr);
-    if (ierr) rc = gmsh_error(g->ctx, "reading elements");
+    if (ierr) rc = gmsh_error(g, "reading elements");
     size_t total = (size_t)*count + n_et;
     if (rc == BREACH_OK) {
       breach_idx *c = breach_realloc(g->ctx, *conn, total * (size_t)nv + 1, sizeof *c);
@@ -764,7 +765,7 @@ static int extract(struct geo *g, struct breach_mesh **mesh)
   int ierr = 0;
   gmshModelMeshGetNodes(&tags, &n_tags, &coord, &n_coord, &param, &n_param, -1, -1,
                         0, 0, &ierr);
-  if (ierr) return gmsh_error(ctx, "reading nodes");
+  if (ierr) return gmsh_error(g, "reading nodes");
   int rc = BREACH_OK;
   raw.n_nodes = (breach_idx)n_tags;
   raw.xyz = breach_calloc(ctx, n_tags + 1, 3 * sizeof *raw.xyz);
@@ -837,7 +838,7 @@ int breach_mesh_from_geometry(breach_ctx *ctx, const breach_snode *geometry,
                                      "boundaries", NULL};
   BREACH_CALL(breach_snode_check_keys(ctx, geometry, keys, "mesh.geometry"));
   const char *where = breach_snode_where(geometry);
-  struct geo g = {.ctx = ctx};
+  struct geo g = {.ctx = ctx, .where = where};
   const breach_snode *n_dim, *n_size;
   long dim;
   BREACH_CALL(required(ctx, geometry, "dim", "mesh.geometry", &n_dim));
@@ -873,15 +874,9 @@ int breach_mesh_from_geometry(breach_ctx *ctx, const breach_snode *geometry,
   int ierr = 0;
   gmshInitialize(0, NULL, 0, &ierr);
   if (ierr) {
-    rc = gmsh_error(ctx, "initialising");
+    rc = gmsh_error(&g, "initialising");
   } else {
     rc = mesh_with_gmsh(&g, geometry, mesh);
-    if (rc != BREACH_OK && breach_error_code(ctx) != 0) {
-      /* name the scene location in front of the message */
-      char why[768];
-      snprintf(why, sizeof why, "%s", breach_error_message(ctx));
-      if (!strstr(why, where)) BREACH_ERROR(ctx, rc, "%s: %s", where, why);
-    }
     gmshFinalize(&ierr);
   }
   breach_timer_stop(timer);

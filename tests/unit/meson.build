@@ -21,6 +21,7 @@ unit_tests += {
   'mesh-locate' : files('mesh-locate.c'),
   'mesh-msh' : files('mesh-msh.c'),
   'mesh-mdpa' : files('mesh-mdpa.c'),
+  'mesh-geometry' : files('mesh-geometry.c'),
 }
 
 # fields, output, checkpoints
