@@ -199,7 +199,16 @@ static int cmd_doc(breach_ctx *ctx, const char *what)
          "schemas of the kernel and of the plugins on the search path; do "
          "not edit by hand. The syntax of scene files is described in "
          "[scene-syntax.md](scene-syntax.md).\n\n");
-  printf("## Kernel sections\n\n### `time`\n\n");
+  printf("## Kernel sections\n\n"
+         "A scene's top level holds `breach` (format version, 1), `title`, "
+         "`description`, `plugins` (`path`: directories searched first), "
+         "`mesh` (see [mesh.md](mesh.md)), `time`, `modules`, `transfers`, "
+         "`output` (see [output.md](output.md)) and `checkpoint`. Each entry "
+         "of `modules` has `plugin`, optional `name`, `subcycle` (a step "
+         "count or `auto`) and `params` (the plugin's parameters below); "
+         "each entry of `transfers` has `plugin`, optional `name`, `after` "
+         "(the module it follows; default the last) and `params`.\n\n"
+         "### `time`\n\n");
   breach_schema_write_markdown(stdout, breach_run_time_schema());
   printf("\n### `checkpoint`\n\n");
   breach_schema_write_markdown(stdout, breach_run_checkpoint_schema());

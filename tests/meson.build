@@ -26,4 +26,16 @@ test('unit/cli', find_program('cli/cli.sh'),
   suite : 'unit',
   depends : breach_plugin_targets,
   timeout : 300)
+
+test('unit/scene-reference', find_program('cli/scene-reference.sh'),
+  args : [breach_exe],
+  env : test_env,
+  suite : 'unit',
+  depends : breach_plugin_targets)
 subdir('fuzz')
+
+test('unit/install', find_program('cli/install.sh'),
+  env : test_env,
+  suite : 'unit',
+  depends : [breach_exe] + breach_plugin_targets,
+  timeout : 300)
