@@ -14,6 +14,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 /* Values of a fuzzed sequence kept by breach_snode_doubles; longer ones
  * are refused, which is a path worth exercising too. */
 #define FUZZ_MAX_VALUES 8
+/* Keys of one map looked up by name; more would only make the walk
+ * quadratic on inputs with many keys. */
+#define FUZZ_MAX_LOOKUPS 64
 
 static const struct breach_param sample_schema[] = {
   {"diameter", BREACH_PARAM_DOUBLE, "m", "0.03", 0, INFINITY,
@@ -108,7 +111,8 @@ static void walk(breach_ctx *ctx, const breach_snode *n)
     for (size_t i = 0; i < breach_snode_size(n); i++) {
       const char *key = breach_snode_key(n, i);
       breach_suggest(key, keys, 3);
-      if (i % 2) breach_snode_get(n, key);
+      /* lookups are linear in the map's size: a few suffice */
+      if (i % 2 && i < FUZZ_MAX_LOOKUPS) breach_snode_get(n, key);
       walk(ctx, breach_snode_at(n, i));
     }
     break;
