@@ -371,9 +371,15 @@ int breach_registry_scan(breach_ctx *ctx, breach_scan_fn fn, void *user)
 /* ------------------------------------------------------------------------ */
 /* Instances */
 
+/* The maker breach_params_create calls for PLUGIN parameters; node NULL
+ * releases an instance made before a later parameter failed. */
 static int make_instance(void *user, enum breach_kind kind,
                          const breach_snode *node, struct breach_instance **inst)
 {
+  if (!node) {
+    breach_instance_destroy(inst);
+    return BREACH_OK;
+  }
   return breach_instance_create(user, kind, node, inst);
 }
 

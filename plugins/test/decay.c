@@ -33,6 +33,10 @@ struct decay {
 };
 
 static const struct breach_param decay_params[] = {
+  {"law", BREACH_PARAM_PLUGIN, NULL, "", 0, 0, 0, "resistance", 0,
+   "a resistance law evaluated every step at |u| (to test plugin errors "
+   "during a run); none by default; first, so that a later bad "
+   "parameter tests the release of the instance"},
   {"field", BREACH_PARAM_STRING, NULL, "decay_u", 0, 0, 0, NULL, 0,
    "name of the nodal field that decays"},
   {"rate", BREACH_PARAM_DOUBLE, "1/s", "1.0", 0, INFINITY, 0, NULL, 0,
@@ -52,9 +56,6 @@ static const struct breach_param decay_params[] = {
    "write the NaN on every attempt (so retries cannot help)"},
   {"fail_at", BREACH_PARAM_DOUBLE, "s", "inf", 0, 0, 0, NULL, 0,
    "a step that crosses this time fails with a fatal error"},
-  {"law", BREACH_PARAM_PLUGIN, NULL, "", 0, 0, 0, "resistance", 0,
-   "a resistance law evaluated every step at |u| (to test plugin errors "
-   "during a run); none by default"},
   BREACH_PARAM_END,
 };
 

@@ -238,6 +238,10 @@ static void test_scene_errors(breach_ctx *ctx)
   expect_open_error(ctx, "badparam.yaml",
     "time: {end: 1, dt_max: 0.1}\nmodules: [{plugin: test-decay, params: {rat: 1}}]\n",
     "did you mean 'rate'?");
+  /* the law is made first; the bad rate must release it (ASan checks) */
+  expect_open_error(ctx, "release.yaml",
+    "time: {end: 1, dt_max: 0.1}\nmodules: [{plugin: test-decay, params: {law: ergun, rate: -1}}]\n",
+    "rate");
   expect_open_error(ctx, "badtime.yaml",
     "time: {end: 0, dt_max: 0.1}\nmodules: [{plugin: test-decay}]\n",
     "must be after time.start");
