@@ -251,8 +251,9 @@ static int build_n2n(breach_ctx *ctx, struct breach_mesh *m)
 {
   const int nv = m->dim + 1;
   const breach_idx nn = m->n_nodes;
-  /* every element around node i contributes at most nv nodes to its row */
-  size_t bound = (size_t)m->n2e_ptr[nn] * (size_t)nv;
+  /* every element around node i contributes at most nv nodes to its row,
+   * and a node of no element has itself: row i starts at n2e_ptr[i] nv + i */
+  size_t bound = (size_t)m->n2e_ptr[nn] * (size_t)nv + (size_t)nn;
   breach_idx *tmp = breach_calloc(ctx, bound, sizeof *tmp);
   breach_idx *count = breach_calloc(ctx, (size_t)nn + 1, sizeof *count);
   m->n2n_ptr = breach_calloc(ctx, (size_t)nn + 1, sizeof *m->n2n_ptr);
@@ -263,7 +264,7 @@ static int build_n2n(breach_ctx *ctx, struct breach_mesh *m)
   }
 #pragma omp parallel for num_threads(n_threads(ctx)) schedule(static)
   for (breach_idx i = 0; i < nn; i++) {
-    breach_idx *row = &tmp[(size_t)m->n2e_ptr[i] * (size_t)nv];
+    breach_idx *row = &tmp[(size_t)m->n2e_ptr[i] * (size_t)nv + (size_t)i];
     breach_idx n = 0;
     for (breach_idx k = m->n2e_ptr[i]; k < m->n2e_ptr[i + 1]; k++)
       for (int j = 0; j < nv; j++)
@@ -284,7 +285,7 @@ static int build_n2n(breach_ctx *ctx, struct breach_mesh *m)
   }
 #pragma omp parallel for num_threads(n_threads(ctx)) schedule(static)
   for (breach_idx i = 0; i < nn; i++)
-    memcpy(&m->n2n[m->n2n_ptr[i]], &tmp[(size_t)m->n2e_ptr[i] * (size_t)nv],
+    memcpy(&m->n2n[m->n2n_ptr[i]], &tmp[(size_t)m->n2e_ptr[i] * (size_t)nv + (size_t)i],
            (size_t)count[i] * sizeof *m->n2n);
   free(tmp);
   free(count);

@@ -12,3 +12,11 @@ test('bench/resistance',
   env : bench_env,
   depends : breach_plugin_targets,
   timeout : 300)
+
+# mesh
+test('bench/mesh',
+  executable('bench-mesh', 'mesh-bench.c',
+    dependencies : [test_common_dep]),
+  suite : 'bench',
+  env : bench_env,
+  timeout : 600)

@@ -26,6 +26,20 @@ fuzz_targets += {
   },
 }
 
+# mesh
+mesh_fuzz_sources = files('../../core/mesh.c', '../../core/mesh-topology.c',
+                          '../../core/mesh-locate.c', '../../core/mesh-quality.c')
+fuzz_targets += {
+  'msh' : {
+    'harness' : files('fuzz-msh.c'),
+    'instrumented' : mesh_fuzz_sources + files('../../core/mesh-msh.c'),
+  },
+  'mdpa' : {
+    'harness' : files('fuzz-mdpa.c'),
+    'instrumented' : mesh_fuzz_sources + files('../../core/mesh-mdpa.c'),
+  },
+}
+
 foreach name, t : fuzz_targets
   test('fuzz/' + name + '-corpus',
     executable('fuzz-' + name + '-replay', t['harness'], fuzz_main,
