@@ -2,8 +2,10 @@
 #include <getopt.h>
 #include <stdarg.h>
 #include <signal.h>
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ctx.h"
 #include "mesh.h"
@@ -35,6 +37,8 @@ static const char usage_text[] =
   "      -d, --describe NAME   parameters of one plugin (kind-name or name)\n"
   "  mesh FILE       read a mesh and print its quality report\n"
   "  doc scene-reference     the scene reference (Markdown) from the schemas\n"
+  "  bench NAME [ARGS]  run a benchmark of the build tree (fluid, pfem2,\n"
+  "                  mesh, resistance): run time against error\n"
   "  version         print the version\n"
   "\n"
   "options for every command:\n"
@@ -181,6 +185,24 @@ static int cmd_mesh(breach_ctx *ctx, const char *path)
   return EXIT_OK;
 }
 
+/* Benchmarks are programs of the build tree, tests/bench/bench-<name>. */
+static int cmd_bench(int argc, char **argv)
+{
+  const char *plugdir = BREACH_PLUGIN_BUILD_DIR;
+  const char *slash = strrchr(plugdir, '/');
+  int root = slash ? (int)(slash - plugdir) : 0;
+  char path[4096];
+  snprintf(path, sizeof path, "%.*s/tests/bench/bench-%s", root, plugdir, argv[0]);
+  if (access(path, X_OK) != 0) {
+    fprintf(stderr, "breach: error: no benchmark '%s' (%s: %s); benchmarks "
+            "run from the build tree\n", argv[0], path, strerror(errno));
+    return EXIT_ERROR;
+  }
+  execv(path, argv);
+  fprintf(stderr, "breach: error: cannot run %s: %s\n", path, strerror(errno));
+  return EXIT_ERROR;
+}
+
 static void reference_entry(void *user, const struct breach_plugin_entry *e)
 {
   enum breach_kind *kind = user;
@@ -246,6 +268,11 @@ int main(int argc, char **argv)
   enum breach_progress progress = BREACH_PROGRESS_AUTO;
   int threads = 0;
   int c;
+  /* `breach bench NAME ARGS...` hands its arguments to the benchmark */
+  if (argc >= 3 && strcmp(argv[1], "bench") == 0) return cmd_bench(argc - 2, argv + 2);
+  if (argc == 2 && strcmp(argv[1], "bench") == 0)
+    return usage_error("bench takes a benchmark name (fluid, pfem2, mesh, resistance)");
+
   /* GNU getopt permutes: options may stand before or after the command */
   while ((c = getopt_long(argc, argv, "o:r:fp:d:l:t:P:h", long_options, NULL)) != -1) {
     switch (c) {

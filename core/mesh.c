@@ -449,7 +449,8 @@ int breach_mesh_raw_build(breach_ctx *ctx, struct breach_mesh_raw *raw,
     m->n_faces = raw->n_faces;
     for (size_t k = 0; k < (size_t)raw->n_faces * (size_t)dim; k++)
       m->face[k] = new_index[raw->face[k]];
-    memcpy(m->face_tag, raw->face_tag, (size_t)raw->n_faces * sizeof *m->face_tag);
+    if (raw->n_faces) /* no faces: both arrays may be NULL */
+      memcpy(m->face_tag, raw->face_tag, (size_t)raw->n_faces * sizeof *m->face_tag);
     m->groups = raw->groups;
     m->n_groups = raw->n_groups;
     raw->groups = NULL;

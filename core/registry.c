@@ -91,6 +91,13 @@ static int check_methods(breach_ctx *ctx, const struct breach_plugin *p,
                  path);
     break;
   }
+  case BREACH_KIND_CONSTITUTIVE: {
+    const struct breach_constitutive_methods *m = p->methods;
+    BREACH_CHECK(m->viscosity, ctx, BREACH_ERR_ABI,
+                 "constitutive plugin '%s' (%s) has no viscosity method",
+                 p->name, path);
+    break;
+  }
   case BREACH_KIND_MODULE: {
     const struct breach_module_methods *m = p->methods;
     BREACH_CHECK(m->create && m->advance, ctx, BREACH_ERR_ABI,
@@ -401,6 +408,8 @@ int breach_instance_create_from(breach_ctx *ctx,
   if (!rc) {
     if (plugin->kind == BREACH_KIND_RESISTANCE)
       state_size = ((const struct breach_resistance_methods *)plugin->methods)->state_size;
+    else if (plugin->kind == BREACH_KIND_CONSTITUTIVE)
+      state_size = ((const struct breach_constitutive_methods *)plugin->methods)->state_size;
     else if (plugin->kind == BREACH_KIND_MODULE)
       state_size = ((const struct breach_module_methods *)plugin->methods)->state_size;
     else if (plugin->kind == BREACH_KIND_TRANSFER)
@@ -408,15 +417,25 @@ int breach_instance_create_from(breach_ctx *ctx,
     inst->state = breach_calloc(ctx, 1, state_size ? state_size : 1);
     if (!inst->state) rc = BREACH_ERR_NOMEM;
   }
-  if (!rc && plugin->kind == BREACH_KIND_RESISTANCE) {
+  /* laws are ready to evaluate once created: call their init */
+  typedef int (*law_init_fn)(void *, const breach_params *, breach_ctx *);
+  law_init_fn init = NULL;
+  void (*destroy)(void *) = NULL;
+  if (plugin->kind == BREACH_KIND_RESISTANCE) {
     const struct breach_resistance_methods *m = plugin->methods;
-    if (m->init) {
-      rc = m->init(inst->state, inst->params, ctx);
-      if (rc && !breach_error_code(ctx))
-        BREACH_ERROR(ctx, rc, "%s: initialisation failed (%s)", owner,
-                     breach_status_text(rc));
-      if (rc && m->destroy) m->destroy(inst->state);
-    }
+    init = m->init;
+    destroy = m->destroy;
+  } else if (plugin->kind == BREACH_KIND_CONSTITUTIVE) {
+    const struct breach_constitutive_methods *m = plugin->methods;
+    init = m->init;
+    destroy = m->destroy;
+  }
+  if (!rc && init) {
+    rc = init(inst->state, inst->params, ctx);
+    if (rc && !breach_error_code(ctx))
+      BREACH_ERROR(ctx, rc, "%s: initialisation failed (%s)", owner,
+                   breach_status_text(rc));
+    if (rc && destroy) destroy(inst->state);
   }
   if (rc) {
     breach_params_destroy(&p, breach_instance_destroy);
@@ -457,6 +476,9 @@ void breach_instance_destroy(struct breach_instance **pinst)
   const struct breach_plugin *p = inst->plugin;
   if (p->kind == BREACH_KIND_RESISTANCE) {
     const struct breach_resistance_methods *m = p->methods;
+    if (m->destroy) m->destroy(inst->state);
+  } else if (p->kind == BREACH_KIND_CONSTITUTIVE) {
+    const struct breach_constitutive_methods *m = p->methods;
     if (m->destroy) m->destroy(inst->state);
   }
   breach_params *params = (breach_params *)inst->params;

@@ -46,7 +46,8 @@ int breach_instance_create(breach_ctx *ctx, enum breach_kind kind,
                            const breach_snode *node,
                            struct breach_instance **inst);
 /* Create an instance from a loaded plugin and a parameter map (may be NULL);
- * `owner` names it in messages. Calls `init` for resistance laws. */
+ * `owner` names it in messages. Calls `init` for resistance and
+ * constitutive laws. */
 int breach_instance_create_from(breach_ctx *ctx,
                                 const struct breach_plugin *plugin,
                                 const breach_snode *params, const char *owner,

@@ -346,6 +346,51 @@ BREACH_EXPORT int breach_resistance_eval(const struct breach_instance *law,
                                          const struct breach_resistance_result *out);
 
 /* ------------------------------------------------------------------------ */
+/* Kind `constitutive`: apparent viscosity of a structural material.         */
+
+/* One batch of material points. */
+struct breach_constitutive_batch {
+  size_t n;
+  const double *strain_rate; /* [1/s] equivalent rate sqrt(2 D:D) >= 0 */
+  const double *pressure;    /* [Pa] effective pressure p' = p_s - p_w (laws
+                                clip p' < 0 to 0 where they depend on it) */
+};
+
+struct breach_constitutive_methods {
+  uint32_t version;          /* BREACH_CONSTITUTIVE_VERSION */
+  size_t state_size;
+  /* Read parameters into state (angles arrive in radians).  Optional. */
+  int (*init)(void *state, const breach_params *params, breach_ctx *ctx);
+  /* [Pa s] apparent viscosity, n values, finite and positive also at a
+   * zero strain rate (the regularised limit).  Required. */
+  int (*viscosity)(const void *state, const struct breach_constitutive_batch *in,
+                   double *mu, breach_ctx *ctx);
+  /* d mu / d strain_rate [Pa s^2] and d mu / d pressure [s], for Newton.
+   * Either pointer may be NULL.  Optional: the kernel falls back to
+   * centred finite differences of `viscosity`. */
+  int (*derivatives)(const void *state,
+                     const struct breach_constitutive_batch *in,
+                     double *dmu_drate, double *dmu_dpressure, breach_ctx *ctx);
+  void (*destroy)(void *state);  /* optional */
+};
+#define BREACH_CONSTITUTIVE_VERSION 1u
+
+/* What breach_constitutive_eval fills; any pointer may be NULL. */
+struct breach_constitutive_result {
+  double *viscosity;         /* [Pa s] */
+  double *dmu_drate;         /* [Pa s^2] */
+  double *dmu_dpressure;     /* [s] */
+};
+
+/* Evaluate a constitutive-law instance over a batch with the kernel's
+ * fallbacks; checks inputs (rate >= 0, finite) and outputs (viscosity
+ * finite and > 0) and names the first bad point. */
+BREACH_EXPORT int
+breach_constitutive_eval(const struct breach_instance *law,
+                         const struct breach_constitutive_batch *in,
+                         const struct breach_constitutive_result *out);
+
+/* ------------------------------------------------------------------------ */
 /* Kernel services for modules and transfers.                                 */
 
 typedef struct breach_output breach_output;

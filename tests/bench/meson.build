@@ -1,5 +1,7 @@
-# Benchmarks: run time (and error, where there is one) by hand or with
+# Benchmarks: run time (and error, where there is one) by hand with
+# `build/breach bench NAME` (runs build/tests/bench/bench-NAME) or with
 # `meson test --suite bench`; figures go into docs, not into assertions.
+# A benchmark executable is named bench-<name>.
 
 bench_env = test_env
 
