@@ -112,7 +112,7 @@ static long long elem_name(const struct breach_mesh_source *src, breach_idx e)
   return src->elem_id ? (long long)src->elem_id[e] : (long long)e;
 }
 
-static void free_derived(struct breach_mesh *m)
+void breach_mesh_free_topology(struct breach_mesh *m)
 {
   free(m->n2e_ptr);
   free(m->n2e);
@@ -485,7 +485,7 @@ int breach_mesh_finish_source(breach_ctx *ctx, struct breach_mesh *m,
                "elements", src.name);
   breach_timer *timer = breach_timer_get(ctx, "mesh/topology");
   breach_timer_start(timer);
-  free_derived(m);
+  breach_mesh_free_topology(m);
   int rc = check_entities(ctx, m, &src);
   if (rc == BREACH_OK) {
     m->elem_volume = breach_calloc(ctx, (size_t)m->n_elems, sizeof *m->elem_volume);
@@ -505,7 +505,7 @@ int breach_mesh_finish_source(breach_ctx *ctx, struct breach_mesh *m,
     rc = breach_mesh_bins_build(ctx, m);
     breach_timer_stop(bt);
   }
-  if (rc != BREACH_OK) free_derived(m);
+  if (rc != BREACH_OK) breach_mesh_free_topology(m);
   return rc;
 }
 

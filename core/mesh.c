@@ -60,20 +60,7 @@ void breach_mesh_destroy(struct breach_mesh **pmesh)
   free(m->face_tag);
   for (int i = 0; i < m->n_groups; i++) free(m->groups[i].name);
   free(m->groups);
-  free(m->n2e_ptr);
-  free(m->n2e);
-  free(m->n2n_ptr);
-  free(m->n2n);
-  free(m->e2e);
-  free(m->bface);
-  free(m->bface_elem);
-  free(m->bface_tag);
-  free(m->bface_normal);
-  free(m->bface_area);
-  free(m->node_normal);
-  free(m->elem_volume);
-  free(m->elem_hmin);
-  breach_mesh_bins_destroy(&m->bins);
+  breach_mesh_free_topology(m);
   free(m);
   *pmesh = NULL;
 }

@@ -17,6 +17,8 @@ struct breach_mesh_options {
 int breach_mesh_create(breach_ctx *ctx, int dim, breach_idx n_nodes,
                        breach_idx n_elems, struct breach_mesh **mesh);
 void breach_mesh_destroy(struct breach_mesh **mesh);
+/* Free the derived topology and bins (breach_mesh_finish builds them). */
+void breach_mesh_free_topology(struct breach_mesh *mesh);
 
 /* Read a mesh file, by extension: Gmsh .msh 4.1 (ASCII or binary) or Kratos
  * .mdpa.  Runs breach_mesh_finish. */
