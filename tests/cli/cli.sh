@@ -50,6 +50,23 @@ expect_error "non-empty output" "demo.*not empty" run -p none \
 "$breach" -l warn run -p none -f "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" -o demo ||
   fail "--overwrite run failed"
 
+# Ctrl-C ends the step, writes a checkpoint and exits 130; --restart goes on
+sed -e 's/end: 2.0 s/end: 100000 s/' -e 's|dir: out/demo|dir: long|' \
+  "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" >"$tmp/long.yaml"
+timeout -s INT --preserve-status 2 "$breach" -l warn run -p none "$tmp/long.yaml" 2>"$tmp/err"
+rc=$?
+if [ "$rc" -ne 130 ]; then
+  fail "interrupt: exit status $rc, expected 130 ($(cat "$tmp/err"))"
+elif [ ! -s long/checkpoint.h5 ] || ! grep -q "continue with --restart" "$tmp/err"; then
+  fail "interrupt: no checkpoint or no hint ($(cat "$tmp/err"))"
+else
+  echo "ok: interrupt: $(cat "$tmp/err")"
+  sed -i 's/end: 100000 s/end: 100000.5 s/' "$tmp/long.yaml"
+  timeout -s INT --preserve-status 2 "$breach" -l info run -p none "$tmp/long.yaml" \
+    --restart long/checkpoint.h5 2>"$tmp/err"
+  grep -q "restarted from long/checkpoint.h5" "$tmp/err" || fail "restart after interrupt: $(cat "$tmp/err")"
+fi
+
 "$breach" plugins >"$tmp/plugins" || fail "breach plugins failed"
 for name in ergun darcy forchheimer exponential custom copy test-decay; do
   grep -q " $name " "$tmp/plugins" || fail "breach plugins does not list $name"
