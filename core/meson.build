@@ -14,6 +14,8 @@ core_sources = files(
   'fields.c', 'output.c', 'checkpoint.c',
   # linear algebra and resistance-law services
   'csr.c', 'solver.c', 'resistance.c',
+  # constitutive-law services
+  'constitutive.c',
 )
 
 core_deps = [m_dep, dl_dep, omp_dep, yaml_dep, hdf5_dep, ltdl_dep,

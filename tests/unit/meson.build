@@ -38,6 +38,12 @@ unit_tests += {
   'resistance-eval' : files('resistance-eval.c'),
 }
 
+# constitutive laws (the conformance test runs every constitutive-*.so on
+# the plugin path)
+unit_tests += {
+  'constitutive-eval' : files('constitutive-eval.c'),
+}
+
 # Every resistance law on the plugin path through the same checks,
 # including the out-of-tree example, built here against this tree's headers
 # exactly as its own meson.build builds it against an installed breach.
