@@ -13,6 +13,8 @@ breach_plugins = {
   'resistance-exponential' : [files('resistance/exponential.c'), [], true],
   'resistance-custom' : [files('resistance/custom.c'), [matheval_dep], true],
   'transfer-copy' : [files('transfer/copy.c'), [], true],
+  'module-fluid-levelset' : [files('fluid/levelset.c', 'fluid/edges.c',
+                                   'fluid/bc.c', 'fluid/step.c'), [], true],
   'module-test-decay' : [files('test/decay.c'), [], false],
   'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
   'resistance-test-abi' : [files('test/abi-law.c'), [], false],

@@ -17,6 +17,7 @@ test_common_dep = declare_dependency(link_with : test_common,
   dependencies : [breach_core_dep])
 
 subdir('unit')
+subdir('verify')
 subdir('bench')
 
 # The breach command end to end, and every bad input of tests/data/bad.

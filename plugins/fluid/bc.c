@@ -1,0 +1,299 @@
+/* fluid-levelset: boundary conditions and materials from the scene.
+ *
+ * `boundaries` is a list of {name, type, value, width}; every node of a
+ * group's boundary faces takes the group's condition.  Fixed velocities
+ * (noslip, velocity, discharge) win over slip at shared nodes, and among
+ * them a later entry wins over an earlier one, so that listing the walls
+ * after a lid makes the lid's corners walls.  A pressure condition is kept
+ * independently of the velocity condition of the same node. */
+#include "fluid.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* [1] cosine of the angle between face normals above which the faces
+ * around a slip node count as one plane: a kink sharper than 30 degrees is
+ * an edge (3D) or corner, where the velocity may only follow the edge */
+#define FLUID_SLIP_SHARP_SIN 0.5
+/* Largest edit distance a misspelt group name may have to be suggested. */
+#define FLUID_SUGGEST_DISTANCE 3
+
+int fluid_edit_distance(const char *a, const char *b)
+{
+  enum { CAP = 8, LEN = 64 };
+  size_t la = strlen(a), lb = strlen(b);
+  if (la >= LEN || lb >= LEN) return CAP;
+  int prev[LEN + 1], cur[LEN + 1];
+  for (size_t j = 0; j <= lb; j++) prev[j] = (int)j;
+  for (size_t i = 1; i <= la; i++) {
+    cur[0] = (int)i;
+    for (size_t j = 1; j <= lb; j++) {
+      int sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
+      int del = prev[j] + 1, ins = cur[j - 1] + 1;
+      cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+    }
+    memcpy(prev, cur, sizeof prev);
+  }
+  return prev[lb] < CAP ? prev[lb] : CAP;
+}
+
+/* "group 'inlt' is not a boundary of the mesh (did you mean 'inlet'?)" */
+static int unknown_group(struct fluid *f, const breach_snode *where,
+                         const char *name, int dim, const char *what)
+{
+  const char *best = NULL;
+  int best_d = FLUID_SUGGEST_DISTANCE + 1;
+  for (int g = 0; g < f->mesh->n_groups; g++) {
+    if (f->mesh->groups[g].dim != dim) continue;
+    int dist = fluid_edit_distance(name, f->mesh->groups[g].name);
+    if (dist < best_d) {
+      best_d = dist;
+      best = f->mesh->groups[g].name;
+    }
+  }
+  if (best)
+    return BREACH_ERROR(f->ctx, BREACH_ERR_INPUT, "%s: %s: the mesh has no %s "
+                        "'%s' (did you mean '%s'?)", breach_snode_where(where),
+                        f->name, what, name, best);
+  return BREACH_ERROR(f->ctx, BREACH_ERR_INPUT, "%s: %s: the mesh has no %s "
+                      "'%s'", breach_snode_where(where), f->name, what, name);
+}
+
+static int parse_type(struct fluid *f, const breach_snode *n,
+                      enum fluid_bc_type *type)
+{
+  static const char *const names[] = {"slip", "noslip", "velocity",
+                                      "discharge", "pressure"};
+  static const enum fluid_bc_type types[] = {
+      FLUID_BC_SLIP, FLUID_BC_NOSLIP, FLUID_BC_VELOCITY, FLUID_BC_DISCHARGE,
+      FLUID_BC_PRESSURE};
+  const char *s = breach_snode_text(n);
+  BREACH_CHECK(s, f->ctx, BREACH_ERR_INPUT, "%s: %s: boundary type must be "
+               "one of slip|noslip|velocity|discharge|pressure",
+               breach_snode_where(n), f->name);
+  for (size_t k = 0; k < sizeof names / sizeof *names; k++)
+    if (strcmp(s, names[k]) == 0) {
+      *type = types[k];
+      return BREACH_OK;
+    }
+  return BREACH_ERROR(f->ctx, BREACH_ERR_INPUT, "%s: %s: boundary type '%s' is "
+                      "not one of slip|noslip|velocity|discharge|pressure",
+                      breach_snode_where(n), f->name, s);
+}
+
+/* Add direction nrm to the orthonormal constraint set of slip node i unless
+ * it lies (nearly) in the span of the directions already there. */
+static void slip_add(struct fluid *f, breach_idx i, const double *nrm)
+{
+  const int d = f->dim;
+  double *basis = f->slip_basis + (size_t)i * (size_t)(d * d);
+  double r[FLUID_MAX_DIM];
+  for (int a = 0; a < d; a++) r[a] = nrm[a];
+  for (int k = 0; k < f->slip_k[i]; k++) {
+    double dot = 0;
+    for (int a = 0; a < d; a++) dot += r[a] * basis[k * d + a];
+    for (int a = 0; a < d; a++) r[a] -= dot * basis[k * d + a];
+  }
+  double len = 0;
+  for (int a = 0; a < d; a++) len += r[a] * r[a];
+  len = sqrt(len);
+  if (f->slip_k[i] >= d || len < FLUID_SLIP_SHARP_SIN) return;
+  for (int a = 0; a < d; a++) basis[f->slip_k[i] * d + a] = r[a] / len;
+  f->slip_k[i]++;
+}
+
+/* Length (2D) or area (3D) and mean outward normal of the faces of tag. */
+static void group_measure(const struct fluid *f, int tag, double *area,
+                          double *normal)
+{
+  const struct breach_mesh *m = f->mesh;
+  *area = 0;
+  for (int a = 0; a < f->dim; a++) normal[a] = 0;
+  for (breach_idx b = 0; b < m->n_bfaces; b++) {
+    if (m->bface_tag[b] != tag) continue;
+    *area += m->bface_area[b];
+    for (int a = 0; a < f->dim; a++)
+      normal[a] += m->bface_area[b] * m->bface_normal[(size_t)b * (size_t)f->dim + (size_t)a];
+  }
+  double len = 0;
+  for (int a = 0; a < f->dim; a++) len += normal[a] * normal[a];
+  len = sqrt(len);
+  for (int a = 0; a < f->dim; a++) normal[a] = len > 0 ? normal[a] / len : 0;
+}
+
+/* Read one entry's velocity: [m/s] vector, or the discharge as a uniform
+ * normal inflow over the group. */
+static int entry_velocity(struct fluid *f, const breach_snode *entry,
+                          enum fluid_bc_type type, int tag, double *u)
+{
+  const int d = f->dim;
+  const breach_snode *value = breach_snode_get(entry, "value");
+  for (int a = 0; a < d; a++) u[a] = 0;
+  if (type == FLUID_BC_NOSLIP) return BREACH_OK;
+  BREACH_CHECK(value, f->ctx, BREACH_ERR_INPUT, "%s: %s: a boundary of type "
+               "%s needs a value", breach_snode_where(entry), f->name,
+               type == FLUID_BC_VELOCITY ? "velocity" : "discharge");
+  if (type == FLUID_BC_VELOCITY) {
+    size_t len = 0;
+    BREACH_CALL(breach_snode_doubles(f->ctx, value, "m/s", u, (size_t)d, &len));
+    BREACH_CHECK(len == (size_t)d, f->ctx, BREACH_ERR_INPUT, "%s: %s: a "
+                 "velocity needs %d components, got %zu",
+                 breach_snode_where(value), f->name, d, len);
+    return BREACH_OK;
+  }
+  const breach_snode *width = breach_snode_get(entry, "width");
+  double q, w = 1.0, area, normal[FLUID_MAX_DIM];
+  if (d == 2 && !width) {
+    BREACH_CALL(breach_snode_double(f->ctx, value, "m^2/s", &q));
+  } else {
+    BREACH_CALL(breach_snode_double(f->ctx, value, "m^3/s", &q));
+    if (width) {
+      BREACH_CHECK(d == 2, f->ctx, BREACH_ERR_INPUT, "%s: %s: width applies "
+                   "to 2D meshes only", breach_snode_where(width), f->name);
+      BREACH_CALL(breach_snode_double(f->ctx, width, "m", &w));
+      BREACH_CHECK(w > 0, f->ctx, BREACH_ERR_INPUT, "%s: %s: width must be "
+                   "positive, got %g m", breach_snode_where(width), f->name, w);
+    }
+  }
+  group_measure(f, tag, &area, normal);
+  BREACH_CHECK(area > 0, f->ctx, BREACH_ERR_INPUT, "%s: %s: the group has no "
+               "boundary faces to carry a discharge", breach_snode_where(entry),
+               f->name);
+  for (int a = 0; a < d; a++) u[a] = -q / w / area * normal[a];
+  return BREACH_OK;
+}
+
+int fluid_bc_read(struct fluid *f, const breach_snode *list)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  if (!list || breach_snode_kind(list) == BREACH_SNODE_NULL) return BREACH_OK;
+  BREACH_CHECK(breach_snode_kind(list) == BREACH_SNODE_SEQ, f->ctx,
+               BREACH_ERR_INPUT, "%s: %s: boundaries must be a list of "
+               "{name, type, ...}", breach_snode_where(list), f->name);
+  /* pass 1: fixed velocities and pressures, in order; pass 2: slip */
+  for (int pass = 0; pass < 2; pass++) {
+    for (size_t k = 0; k < breach_snode_size(list); k++) {
+      const breach_snode *entry = breach_snode_at(list, k);
+      BREACH_CHECK(breach_snode_kind(entry) == BREACH_SNODE_MAP, f->ctx,
+                   BREACH_ERR_INPUT, "%s: %s: a boundary is a map {name, type, "
+                   "...}", breach_snode_where(entry), f->name);
+      const breach_snode *nn = breach_snode_get(entry, "name");
+      const breach_snode *tn = breach_snode_get(entry, "type");
+      BREACH_CHECK(nn && breach_snode_text(nn), f->ctx, BREACH_ERR_INPUT,
+                   "%s: %s: a boundary needs a name (a boundary group of the "
+                   "mesh)", breach_snode_where(entry), f->name);
+      BREACH_CHECK(tn, f->ctx, BREACH_ERR_INPUT, "%s: %s: boundary '%s' needs "
+                   "a type (slip|noslip|velocity|discharge|pressure)",
+                   breach_snode_where(entry), f->name, breach_snode_text(nn));
+      enum fluid_bc_type type = FLUID_BC_SLIP;
+      BREACH_CALL(parse_type(f, tn, &type));
+      const char *gname = breach_snode_text(nn);
+      int tag = breach_mesh_group_tag(m, gname, d - 1);
+      if (tag < 0) return unknown_group(f, nn, gname, d - 1, "boundary group");
+      if ((pass == 1) != (type == FLUID_BC_SLIP)) continue;
+      double u[FLUID_MAX_DIM], p = 0;
+      if (type == FLUID_BC_PRESSURE) {
+        const breach_snode *value = breach_snode_get(entry, "value");
+        if (value) BREACH_CALL(breach_snode_double(f->ctx, value, "Pa", &p));
+      } else if (type != FLUID_BC_SLIP) {
+        BREACH_CALL(entry_velocity(f, entry, type, tag, u));
+      }
+      for (breach_idx b = 0; b < m->n_bfaces; b++) {
+        if (m->bface_tag[b] != tag) continue;
+        const double *nrm = m->bface_normal + (size_t)b * (size_t)d;
+        for (int c = 0; c < d; c++) {
+          breach_idx i = m->bface[(size_t)b * (size_t)d + (size_t)c];
+          if (type == FLUID_BC_PRESSURE) {
+            f->pfixed[i] = 1;
+            f->pfix[i] = p;
+          } else if (type == FLUID_BC_SLIP) {
+            if (f->node_bc[i] == FLUID_NODE_FIXED) continue;
+            f->node_bc[i] = FLUID_NODE_SLIP;
+            slip_add(f, i, nrm);
+          } else {
+            f->node_bc[i] = FLUID_NODE_FIXED;
+            for (int a = 0; a < d; a++) f->ufix[(size_t)i * (size_t)d + (size_t)a] = u[a];
+          }
+        }
+      }
+    }
+  }
+  return BREACH_OK;
+}
+
+void fluid_bc_apply(const struct fluid *f, double *u)
+{
+  const int d = f->dim;
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_active; q++) {
+    breach_idx i = f->active[q];
+    double *ui = u + (size_t)i * (size_t)d;
+    if (f->node_bc[i] == FLUID_NODE_FIXED) {
+      for (int a = 0; a < d; a++) ui[a] = f->ufix[(size_t)i * (size_t)d + (size_t)a];
+    } else if (f->node_bc[i] == FLUID_NODE_SLIP) {
+      const double *basis = f->slip_basis + (size_t)i * (size_t)(d * d);
+      for (int k = 0; k < f->slip_k[i]; k++) {
+        double dot = 0;
+        for (int a = 0; a < d; a++) dot += ui[a] * basis[k * d + a];
+        for (int a = 0; a < d; a++) ui[a] -= dot * basis[k * d + a];
+      }
+    }
+  }
+}
+
+int fluid_materials_read(struct fluid *f, const breach_snode *list)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int nv = f->dim + 1;
+  double *por = breach_field_data(f->f_n, 0);
+  double *dia = breach_field_data(f->f_d, 0);
+  for (breach_idx i = 0; i < f->n; i++) {
+    por[i] = 1.0;
+    dia[i] = 0.0;
+  }
+  if (!list || breach_snode_kind(list) == BREACH_SNODE_NULL) return BREACH_OK;
+  BREACH_CHECK(breach_snode_kind(list) == BREACH_SNODE_SEQ, f->ctx,
+               BREACH_ERR_INPUT, "%s: %s: materials must be a list of "
+               "{region, porosity, diameter}", breach_snode_where(list), f->name);
+  for (size_t k = 0; k < breach_snode_size(list); k++) {
+    const breach_snode *entry = breach_snode_at(list, k);
+    BREACH_CHECK(breach_snode_kind(entry) == BREACH_SNODE_MAP, f->ctx,
+                 BREACH_ERR_INPUT, "%s: %s: a material is a map {region, "
+                 "porosity, diameter}", breach_snode_where(entry), f->name);
+    const breach_snode *rn = breach_snode_get(entry, "region");
+    const breach_snode *pn = breach_snode_get(entry, "porosity");
+    const breach_snode *dn = breach_snode_get(entry, "diameter");
+    BREACH_CHECK(rn && breach_snode_text(rn) && pn, f->ctx, BREACH_ERR_INPUT,
+                 "%s: %s: a material needs region and porosity",
+                 breach_snode_where(entry), f->name);
+    const char *rname = breach_snode_text(rn);
+    int tag = breach_mesh_group_tag(m, rname, f->dim);
+    if (tag < 0) return unknown_group(f, rn, rname, f->dim, "region");
+    double n, D = 0;
+    BREACH_CALL(breach_snode_double(f->ctx, pn, "1", &n));
+    BREACH_CHECK(n > 0 && n <= 1, f->ctx, BREACH_ERR_INPUT, "%s: %s: porosity "
+                 "must lie in (0, 1], got %g", breach_snode_where(pn), f->name, n);
+    if (dn) BREACH_CALL(breach_snode_double(f->ctx, dn, "m", &D));
+    BREACH_CHECK(n == 1 || (dn && D > 0), f->ctx, BREACH_ERR_INPUT,
+                 "%s: %s: a porous material (porosity %g) needs a positive "
+                 "diameter, got %g m", breach_snode_where(dn ? dn : entry),
+                 f->name, n, D);
+    BREACH_CHECK(D >= 0, f->ctx, BREACH_ERR_INPUT, "%s: %s: diameter must not "
+                 "be negative, got %g m", breach_snode_where(dn), f->name, D);
+    /* a node takes the least porous material around it, so a porous block
+     * includes its boundary nodes */
+    for (breach_idx e = 0; e < m->n_elems; e++) {
+      if (m->elem_region[e] != tag) continue;
+      for (int c = 0; c < nv; c++) {
+        breach_idx i = m->elem[(size_t)e * (size_t)nv + (size_t)c];
+        if (n < por[i]) {
+          por[i] = n;
+          dia[i] = D;
+        }
+      }
+    }
+  }
+  return BREACH_OK;
+}

@@ -1,0 +1,142 @@
+/* fluid-levelset: edge operators, computed once per mesh.
+ *
+ * Each node gathers the contributions of the elements around it into its
+ * own CSR row, so the build is parallel over nodes and deterministic. */
+#include "fluid.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Gradients of the barycentric shape functions of element e (nv * dim,
+ * interleaved) from the inverse of the Jacobian of x -> (x1-x0, ...). */
+static void element_gradients(const struct breach_mesh *m, breach_idx e,
+                              double *grad)
+{
+  const int d = m->dim, nv = d + 1;
+  const breach_idx *v = m->elem + (size_t)e * (size_t)nv;
+  const double *x0 = m->x + (size_t)v[0] * (size_t)d;
+  double J[FLUID_MAX_DIM][FLUID_MAX_DIM]; /* J[r][c] = x_{c+1}[r] - x_0[r] */
+  for (int c = 0; c < d; c++)
+    for (int r = 0; r < d; r++)
+      J[r][c] = m->x[(size_t)v[c + 1] * (size_t)d + (size_t)r] - x0[r];
+  double inv[FLUID_MAX_DIM][FLUID_MAX_DIM];
+  if (d == 2) {
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    inv[0][0] = J[1][1] / det;
+    inv[0][1] = -J[0][1] / det;
+    inv[1][0] = -J[1][0] / det;
+    inv[1][1] = J[0][0] / det;
+  } else {
+    double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+                 J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                 J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    for (int r = 0; r < 3; r++)
+      for (int c = 0; c < 3; c++) {
+        int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3,
+            c2 = (r + 2) % 3;
+        inv[r][c] = (J[r1][c1] * J[r2][c2] - J[r1][c2] * J[r2][c1]) / det;
+      }
+  }
+  /* row k of inv is grad N_{k+1}; grad N_0 = -sum */
+  for (int c = 0; c < d; c++) grad[c] = 0;
+  for (int k = 0; k < d; k++)
+    for (int c = 0; c < d; c++) {
+      grad[(size_t)(k + 1) * (size_t)d + (size_t)c] = inv[k][c];
+      grad[c] -= inv[k][c];
+    }
+}
+
+/* Position of column j in row i of the node graph (rows are sorted). */
+static breach_idx row_find(const struct breach_mesh *m, breach_idx i,
+                           breach_idx j)
+{
+  breach_idx lo = m->n2n_ptr[i], hi = m->n2n_ptr[i + 1] - 1;
+  while (lo <= hi) {
+    breach_idx mid = lo + (hi - lo) / 2;
+    if (m->n2n[mid] == j) return mid;
+    if (m->n2n[mid] < j) lo = mid + 1;
+    else hi = mid - 1;
+  }
+  return -1;
+}
+
+int fluid_edges_build(struct fluid *f)
+{
+  const struct breach_mesh *m = f->mesh;
+  struct fluid_edges *e = &f->e;
+  const int d = m->dim, nv = d + 1;
+  const breach_idx n = m->n_nodes;
+  e->nnz = m->n2n_ptr[n];
+  const size_t nnz = (size_t)e->nnz, dd = (size_t)d;
+  e->gij = calloc(nnz * dd, sizeof *e->gij);
+  e->gji = calloc(nnz * dd, sizeof *e->gji);
+  e->lap = calloc(nnz * dd * dd, sizeof *e->lap);
+  e->lsc = calloc(nnz, sizeof *e->lsc);
+  e->diag = calloc((size_t)n, sizeof *e->diag);
+  e->mass = calloc((size_t)n, sizeof *e->mass);
+  e->hmin = calloc((size_t)n, sizeof *e->hmin);
+  e->havg = calloc((size_t)n, sizeof *e->havg);
+  BREACH_CHECK(e->gij && e->gji && e->lap && e->lsc && e->diag && e->mass &&
+               e->hmin && e->havg, f->ctx, BREACH_ERR_NOMEM,
+               "%s: out of memory for the edge operators", f->name);
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad)
+  for (breach_idx i = 0; i < n; i++) {
+    double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM];
+    double hmin = INFINITY, mass = 0;
+    for (breach_idx q = m->n2e_ptr[i]; q < m->n2e_ptr[i + 1]; q++) {
+      breach_idx el = m->n2e[q];
+      const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+      element_gradients(m, el, grad);
+      double vol = m->elem_volume[el];
+      int li = 0;
+      while (li < nv && v[li] != i) li++;
+      const double *gi = grad + (size_t)li * dd;
+      mass += vol / nv;
+      hmin = fmin(hmin, m->elem_hmin[el]);
+      for (int lj = 0; lj < nv; lj++) {
+        breach_idx k = row_find(m, i, v[lj]);
+        if (k < 0) {
+          bad = 1;
+          continue;
+        }
+        const double *gj = grad + (size_t)lj * dd;
+        double dot = 0;
+        for (int a = 0; a < d; a++) {
+          e->gij[(size_t)k * dd + (size_t)a] += gj[a] * vol / nv;
+          e->gji[(size_t)k * dd + (size_t)a] += gi[a] * vol / nv;
+          dot += gi[a] * gj[a];
+          for (int c = 0; c < d; c++)
+            e->lap[((size_t)k * dd + (size_t)a) * dd + (size_t)c] +=
+                gi[a] * gj[c] * vol;
+        }
+        e->lsc[k] += dot * vol;
+      }
+    }
+    e->diag[i] = row_find(m, i, i);
+    if (e->diag[i] < 0) bad = 1;
+    e->mass[i] = mass;
+    e->hmin[i] = hmin;
+    e->havg[i] = d == 2 ? sqrt(2.0 * mass) : cbrt(6.0 * mass);
+  }
+  BREACH_CHECK(!bad, f->ctx, BREACH_ERR_INTERNAL, "%s: the mesh's node graph "
+               "misses a node pair of an element", f->name);
+  for (breach_idx i = 0; i < n; i++)
+    BREACH_CHECK(e->mass[i] > 0, f->ctx, BREACH_ERR_INPUT, "%s: node %ld "
+                 "belongs to no element", f->name, (long)i);
+  return BREACH_OK;
+}
+
+void fluid_edges_free(struct fluid_edges *e)
+{
+  free(e->gij);
+  free(e->gji);
+  free(e->lap);
+  free(e->lsc);
+  free(e->diag);
+  free(e->mass);
+  free(e->hmin);
+  free(e->havg);
+  memset(e, 0, sizeof *e);
+}

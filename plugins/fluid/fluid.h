@@ -1,0 +1,122 @@
+/* fluid-levelset: private declarations shared by the files of the module.
+ *
+ * Everything is stored per node or per node pair (the CSR of mesh->n2n, row
+ * i holding i itself and its neighbours j), so that every sweep of the time
+ * loop is a gather over a row: no atomics, results independent of the
+ * number of threads.  See docs/theory-fluid.md. */
+#ifndef BREACH_FLUID_H
+#define BREACH_FLUID_H
+
+#include <breach/plugin.h>
+
+#include <stdbool.h>
+
+#define FLUID_MAX_DIM 3
+/* Bytes of a message kept while another one is composed. */
+#define FLUID_MESSAGE_BYTES 512
+
+/* How a boundary group constrains the flow. */
+enum fluid_bc_type {
+  FLUID_BC_SLIP = 1,      /* no flow through the wall, free tangential */
+  FLUID_BC_NOSLIP = 2,    /* velocity zero */
+  FLUID_BC_VELOCITY = 3,  /* velocity given */
+  FLUID_BC_DISCHARGE = 4, /* uniform normal inflow carrying a discharge */
+  FLUID_BC_PRESSURE = 5,  /* pressure given, velocity free */
+};
+
+/* Velocity constraint of a node (after merging every group it is on). */
+enum fluid_node_bc {
+  FLUID_NODE_FREE = 0,
+  FLUID_NODE_FIXED = 1,   /* velocity = ufix */
+  FLUID_NODE_SLIP = 2,    /* normal components along slip_basis removed */
+};
+
+/* Pre-computed edge operators (CSR over mesh->n2n, nnz entries). */
+struct fluid_edges {
+  breach_idx nnz;
+  double *gij;            /* nnz * dim: G_ij = int N_i grad N_j [m^(d-1)] */
+  double *gji;            /* nnz * dim: int N_j grad N_i */
+  double *lap;            /* nnz * dim * dim: int grad N_i (x) grad N_j */
+  double *lsc;            /* nnz: int grad N_i . grad N_j [m^(d-2)] */
+  breach_idx *diag;       /* n: position of (i, i) in row i */
+  double *mass;           /* n: lumped mass [m^d] */
+  double *hmin;           /* n: smallest element height around the node [m] */
+  double *havg;           /* n: sqrt(2 m) (2D), cbrt(6 m) (3D) [m] */
+};
+
+struct fluid {
+  const struct breach_env *env;
+  breach_ctx *ctx;
+  const struct breach_mesh *mesh;
+  const char *name;
+  int dim;
+  breach_idx n;
+
+  /* parameters */
+  double rho;             /* [kg/m^3] */
+  double mu;              /* [Pa s] */
+  double nu;              /* [m^2/s] */
+  double g[FLUID_MAX_DIM]; /* [m/s^2] */
+  double cfl, cfl_reject; /* [1] */
+  double stab_conv, stab_pres; /* [1] factors of 1/dt in tau */
+  bool own_materials;     /* porosity/diameter set from `materials` */
+  const struct breach_instance *law;
+
+  /* fields */
+  breach_field *f_u, *f_p, *f_phi, *f_n, *f_d, *f_us;
+
+  struct fluid_edges e;
+
+  /* boundary conditions per node */
+  unsigned char *node_bc;  /* enum fluid_node_bc */
+  double *ufix;            /* n * dim */
+  int *slip_k;             /* constrained directions of a slip node */
+  double *slip_basis;      /* n * dim * dim, orthonormal */
+  unsigned char *pfixed;   /* pressure given (outlet) */
+  double *pfix;            /* n */
+  bool pinned;             /* no pressure condition: node 0 holds p = 0 */
+
+  /* active nodes (wet and extrapolation layers) */
+  breach_idx n_active;
+  breach_idx *active;
+
+  /* porous nodes: batched law evaluation */
+  breach_idx n_porous;
+  breach_idx *porous;
+  double *por_n, *por_d, *por_s, *por_sec;
+
+  /* work arrays */
+  double *u0, *uk, *acc, *rhs;   /* n * dim */
+  double *pic, *pip;             /* n * dim: projections a.grad U, grad p */
+  double *alpha;                 /* n: porous coefficient per unit mass */
+  double *tauc, *taup;           /* n: stabilisation [s] */
+  double *dp, *b;                /* n: pressure increment, right-hand side */
+  unsigned char *dfix;           /* n: Dirichlet rows of the Poisson problem */
+  struct breach_csr *A;
+  breach_solver *solver;
+
+  breach_timer *t_mom, *t_pres, *t_ls, *t_redist, *t_extra;
+  long steps, rejected;
+};
+
+/* Edge operators, lumped mass and element sizes of the mesh (once). */
+int fluid_edges_build(struct fluid *f);
+void fluid_edges_free(struct fluid_edges *e);
+
+/* Read the `boundaries` tree and fill the per-node conditions. */
+int fluid_bc_read(struct fluid *f, const breach_snode *list);
+/* Impose the velocity conditions on u (n * dim) at the nodes of `list`. */
+void fluid_bc_apply(const struct fluid *f, double *u);
+
+/* Read `materials` into the porosity and diameter fields. */
+int fluid_materials_read(struct fluid *f, const breach_snode *list);
+
+/* One fractional step from slot 1 to slot 0 of the fields. */
+int fluid_step(struct fluid *f, double t, double dt);
+/* [s] largest stable step for the velocity u at CFL number cfl. */
+double fluid_dt_limit(const struct fluid *f, const double *u, double cfl);
+
+/* Edit distance between a and b, capped at 8 (for did-you-mean). */
+int fluid_edit_distance(const char *a, const char *b);
+
+#endif

@@ -1,0 +1,271 @@
+/* fluid-levelset: Eulerian free-surface flow in variable porosity.
+ *
+ * Darcy velocity u, pressure p and a level set phi (< 0 in water) on the
+ * fixed simplex mesh, 2D and 3D alike; thesis eq. 2.16 solved by an
+ * edge-based fractional step with explicit RK4 momentum, implicit porous
+ * drag per stage, OSS stabilisation and a pressure Poisson equation for the
+ * increment.  The theory, the parameters and their defaults are in
+ * docs/theory-fluid.md. */
+#include "fluid.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const struct breach_param fluid_params[] = {
+  {"resistance", BREACH_PARAM_PLUGIN, NULL, "ergun", 0, 0, 0, "resistance", 0,
+   "porous drag law, evaluated once per step over the porous nodes only"},
+  {"density", BREACH_PARAM_DOUBLE, "kg/m^3", "1000", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "water density"},
+  {"viscosity", BREACH_PARAM_DOUBLE, "Pa s", "1e-3", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "dynamic viscosity of water"},
+  {"gravity", BREACH_PARAM_DOUBLE, "m/s^2", "9.81", 0, 0, 0, NULL, 0,
+   "gravitational acceleration, pointing along -y (2D) or -z (3D)"},
+  {"porosity_from", BREACH_PARAM_CHOICE, NULL, "materials", 0, 0, 0,
+   "materials|fields", 0,
+   "materials: this module sets porosity and diameter from `materials` "
+   "(regions not listed are clear water); fields: another module writes them"},
+  {"materials", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
+   "list of {region, porosity [1], diameter [m]} per mesh region"},
+  {"boundaries", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
+   "list of {name: group, type: slip|noslip|velocity|discharge|pressure, "
+   "value, width}; unlisted boundaries are free (zero traction)"},
+  {"cfl", BREACH_PARAM_DOUBLE, "1", "0.5", 0, 1, BREACH_PARAM_MIN_EXCLUSIVE,
+   NULL, 0, "safety factor on the convective and viscous step limit "
+   "(reference solver: 0.5)"},
+  {"cfl_reject", BREACH_PARAM_DOUBLE, "1", "0.95", 0, 2,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "a step longer than this factor "
+   "times the limit at the new velocity is rejected (reference: 0.95)"},
+  {"stab_dt_convection", BREACH_PARAM_DOUBLE, "1", "0.1", 0, INFINITY, 0,
+   NULL, 0, "factor of 1/dt in the convective OSS time tau (reference: 0.1; "
+   "smaller adds more stabilisation at small steps)"},
+  {"stab_dt_pressure", BREACH_PARAM_DOUBLE, "1", "1.0", 0, INFINITY, 0, NULL,
+   0, "factor of 1/dt in the pressure OSS time tau (reference: 1.0)"},
+  BREACH_PARAM_END,
+};
+
+static int declare(struct fluid *f, const char *name, int ncomp,
+                   unsigned access, const char *unit, const char *doc)
+{
+  const struct breach_field_spec spec = {
+      .name = name, .loc = BREACH_LOC_NODE, .ncomp = ncomp,
+      .history = (access & BREACH_FIELD_STATE) ? 1 : 0, .access = access,
+      .unit = unit, .doc = doc};
+  return breach_fields_declare(f->env->fields, &spec, f->name);
+}
+
+static int fluid_create(void *state, const struct breach_env *env)
+{
+  struct fluid *f = state;
+  f->env = env;
+  f->ctx = env->ctx;
+  f->mesh = env->mesh;
+  f->name = env->name;
+  f->dim = env->mesh->dim;
+  f->n = env->mesh->n_nodes;
+  f->rho = breach_param_double(env->params, "density");
+  f->mu = breach_param_double(env->params, "viscosity");
+  f->nu = f->mu / f->rho;
+  f->g[f->dim - 1] = -breach_param_double(env->params, "gravity");
+  f->cfl = breach_param_double(env->params, "cfl");
+  f->cfl_reject = breach_param_double(env->params, "cfl_reject");
+  f->stab_conv = breach_param_double(env->params, "stab_dt_convection");
+  f->stab_pres = breach_param_double(env->params, "stab_dt_pressure");
+  f->law = breach_param_instance(env->params, "resistance");
+  f->own_materials =
+      strcmp(breach_param_string(env->params, "porosity_from"), "materials") == 0;
+  BREACH_CHECK(f->dim == 2 || f->dim == 3, f->ctx, BREACH_ERR_INPUT,
+               "%s: the mesh must be 2D or 3D", f->name);
+  BREACH_CHECK(f->law, f->ctx, BREACH_ERR_INPUT, "%s: a resistance law is "
+               "required (parameter resistance)", f->name);
+
+  const unsigned sw = BREACH_FIELD_WRITE | BREACH_FIELD_STATE;
+  const unsigned mat = f->own_materials ? BREACH_FIELD_WRITE : BREACH_FIELD_READ;
+  BREACH_CALL(declare(f, "water_velocity", -1, sw, "m/s",
+                      "Darcy (superficial) water velocity"));
+  BREACH_CALL(declare(f, "water_pressure", 1, sw, "Pa", "water pressure"));
+  BREACH_CALL(declare(f, "water_level_set", 1, sw, "m",
+                      "signed distance to the free surface, < 0 in water"));
+  BREACH_CALL(declare(f, "porosity", 1, mat, "1", "porosity (1: clear)"));
+  BREACH_CALL(declare(f, "diameter", 1, mat, "m", "grain diameter D50"));
+  return declare(f, "rock_velocity", -1, BREACH_FIELD_READ, "m/s",
+                 "velocity of the porous skeleton u_s");
+}
+
+static int alloc_work(struct fluid *f)
+{
+  const size_t n = (size_t)f->n, d = (size_t)f->dim;
+  double **vec[] = {&f->ufix, &f->u0, &f->uk, &f->acc, &f->rhs, &f->pic,
+                    &f->pip};
+  for (size_t k = 0; k < sizeof vec / sizeof *vec; k++) {
+    *vec[k] = calloc(n * d, sizeof **vec[k]);
+    if (!*vec[k]) return BREACH_ERR_NOMEM;
+  }
+  double **sc[] = {&f->pfix, &f->por_n, &f->por_d, &f->por_s, &f->por_sec,
+                   &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b};
+  for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
+    *sc[k] = calloc(n, sizeof **sc[k]);
+    if (!*sc[k]) return BREACH_ERR_NOMEM;
+  }
+  f->slip_basis = calloc(n * d * d, sizeof *f->slip_basis);
+  f->slip_k = calloc(n, sizeof *f->slip_k);
+  f->node_bc = calloc(n, 1);
+  f->pfixed = calloc(n, 1);
+  f->dfix = calloc(n, 1);
+  f->active = calloc(n, sizeof *f->active);
+  f->porous = calloc(n, sizeof *f->porous);
+  if (!f->slip_basis || !f->slip_k || !f->node_bc || !f->pfixed || !f->dfix ||
+      !f->active || !f->porous)
+    return BREACH_ERR_NOMEM;
+  return BREACH_OK;
+}
+
+/* Porosity in (0, 1] everywhere and a positive diameter where porous;
+ * the list of porous nodes. */
+static int check_materials(struct fluid *f)
+{
+  const double *por = breach_field_data(f->f_n, 0);
+  const double *dia = breach_field_data(f->f_d, 0);
+  const int d = f->dim;
+  f->n_porous = 0;
+  for (breach_idx i = 0; i < f->n; i++) {
+    const double *x = f->mesh->x + (size_t)i * (size_t)d;
+    BREACH_CHECK(por[i] > 0 && por[i] <= 1, f->ctx, BREACH_ERR_INPUT,
+                 "%s: porosity %g at node %ld (%g, %g%s) is outside (0, 1]",
+                 f->name, por[i], (long)i, x[0], x[1], d == 3 ? ", ..." : "");
+    if (por[i] == 1) {
+      f->alpha[i] = 0;
+      continue;
+    }
+    BREACH_CHECK(dia[i] > 0, f->ctx, BREACH_ERR_INPUT, "%s: grain diameter %g "
+                 "m at porous node %ld (%g, %g%s) must be positive", f->name,
+                 dia[i], (long)i, x[0], x[1], d == 3 ? ", ..." : "");
+    f->porous[f->n_porous++] = i;
+  }
+  return BREACH_OK;
+}
+
+static int fluid_init(void *state, double t0)
+{
+  struct fluid *f = state;
+  const breach_params *prm = f->env->params;
+  (void)t0;
+  breach_fields *fl = f->env->fields;
+  f->f_u = breach_fields_find(fl, "water_velocity");
+  f->f_p = breach_fields_find(fl, "water_pressure");
+  f->f_phi = breach_fields_find(fl, "water_level_set");
+  f->f_n = breach_fields_find(fl, "porosity");
+  f->f_d = breach_fields_find(fl, "diameter");
+  f->f_us = breach_fields_find(fl, "rock_velocity");
+  BREACH_CHECK(alloc_work(f) == BREACH_OK, f->ctx, BREACH_ERR_NOMEM,
+               "%s: out of memory", f->name);
+  BREACH_CALL(fluid_edges_build(f));
+  if (f->own_materials)
+    BREACH_CALL(fluid_materials_read(f, breach_param_node(prm, "materials")));
+  BREACH_CALL(check_materials(f));
+  BREACH_CALL(fluid_bc_read(f, breach_param_node(prm, "boundaries")));
+  f->pinned = true;
+  for (breach_idx i = 0; i < f->n && f->pinned; i++)
+    if (f->pfixed[i]) f->pinned = false;
+
+  f->n_active = f->n;
+  for (breach_idx i = 0; i < f->n; i++) f->active[i] = i;
+  double *phi = breach_field_data(f->f_phi, 0);
+  for (breach_idx i = 0; i < f->n; i++) phi[i] = -1.0;
+  double *u = breach_field_data(f->f_u, 0);
+  fluid_bc_apply(f, u);
+
+  BREACH_CALL(breach_csr_create_from_graph(f->ctx, f->n, f->mesh->n2n_ptr,
+                                           f->mesh->n2n, 1, &f->A));
+  BREACH_CALL(breach_solver_create(f->ctx, BREACH_SOLVER_CHOLMOD, f->A,
+                                   &f->solver));
+  char tname[128];
+  snprintf(tname, sizeof tname, "fluid/momentum");
+  f->t_mom = breach_timer_get(f->ctx, tname);
+  snprintf(tname, sizeof tname, "fluid/pressure");
+  f->t_pres = breach_timer_get(f->ctx, tname);
+  return BREACH_OK;
+}
+
+static int fluid_stable_dt(void *state, double t, double *dt)
+{
+  struct fluid *f = state;
+  (void)t;
+  *dt = fluid_dt_limit(f, breach_field_data(f->f_u, 0), f->cfl);
+  return BREACH_OK;
+}
+
+static int fluid_advance(void *state, double t, double dt)
+{
+  struct fluid *f = state;
+  if (!f->own_materials) BREACH_CALL(check_materials(f));
+  BREACH_CALL(fluid_step(f, t, dt));
+  double limit = fluid_dt_limit(f, breach_field_data(f->f_u, 0), f->cfl_reject);
+  if (dt > limit) {
+    f->rejected++;
+    breach_log(f->ctx, BREACH_LOG_DEBUG, f->name, "t = %g s: step %g s above "
+               "the limit %g s at the new velocity; retrying", t, dt, limit);
+    return BREACH_RETRY;
+  }
+  return BREACH_OK;
+}
+
+static int fluid_accept(void *state, double t)
+{
+  struct fluid *f = state;
+  (void)t;
+  f->steps++;
+  return BREACH_OK;
+}
+
+static void fluid_report(void *state)
+{
+  const struct fluid *f = state;
+  breach_log(f->ctx, BREACH_LOG_INFO, f->name, "%ld steps, %ld rejected, "
+             "%ld nodes, %ld node pairs, %ld porous nodes", f->steps,
+             f->rejected, (long)f->n, (long)f->e.nnz, (long)f->n_porous);
+}
+
+static void fluid_destroy(void *state)
+{
+  struct fluid *f = state;
+  fluid_edges_free(&f->e);
+  double *bufs[] = {f->ufix, f->u0, f->uk, f->acc, f->rhs, f->pic, f->pip,
+                    f->pfix, f->por_n, f->por_d, f->por_s, f->por_sec,
+                    f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis};
+  for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
+  free(f->slip_k);
+  free(f->node_bc);
+  free(f->pfixed);
+  free(f->dfix);
+  free(f->active);
+  free(f->porous);
+  breach_solver_destroy(&f->solver);
+  breach_csr_destroy(&f->A);
+}
+
+static const struct breach_module_methods fluid_methods = {
+  .version = BREACH_MODULE_VERSION,
+  .state_size = sizeof(struct fluid),
+  .create = fluid_create,
+  .init = fluid_init,
+  .stable_dt = fluid_stable_dt,
+  .advance = fluid_advance,
+  .accept = fluid_accept,
+  .report = fluid_report,
+  .destroy = fluid_destroy,
+};
+
+static const struct breach_plugin fluid_plugin = {
+  .abi = BREACH_ABI,
+  .version = 1u << 16,
+  .name = "fluid-levelset",
+  .kind = BREACH_KIND_MODULE,
+  .summary = "free-surface water flow in variable porosity: edge-based "
+             "fractional step with a level set (thesis eq. 2.16)",
+  .params = fluid_params,
+  .methods = &fluid_methods,
+};
+
+BREACH_PLUGIN_DEFINE(fluid_plugin)

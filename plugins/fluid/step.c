@@ -1,0 +1,288 @@
+/* fluid-levelset: one fractional step (momentum, pressure, correction).
+ *
+ * Every loop runs over the active nodes and gathers over the node's CSR
+ * row, in row order: a node's result depends on its row only, so it is the
+ * same whatever the number of threads. */
+#include "fluid.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* RK4 stage fractions of dt after stages 1-3, and the stage weights. */
+static const double RK_C[3] = {0.5, 0.5, 1.0};
+static const double RK_W[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+
+double fluid_dt_limit(const struct fluid *f, const double *u, double cfl)
+{
+  const int d = f->dim;
+  const double *por = breach_field_data(f->f_n, 0);
+  double dt = INFINITY;
+  for (breach_idx q = 0; q < f->n_active; q++) {
+    breach_idx i = f->active[q];
+    double s = 0;
+    for (int a = 0; a < d; a++) s += u[(size_t)i * (size_t)d + (size_t)a] * u[(size_t)i * (size_t)d + (size_t)a];
+    double h = f->e.hmin[i];
+    double rate = 2.0 * sqrt(s) / (por[i] * h) + 4.0 * f->nu / (h * h);
+    if (rate > 0) dt = fmin(dt, cfl / rate);
+  }
+  return dt;
+}
+
+/* Porous coefficient alpha = n |i| / (rho |u - u_s|) [1/s] at the porous
+ * nodes, from one batched evaluation of the law at u. */
+static int porous_update(struct fluid *f, const double *u, const double *us)
+{
+  const int d = f->dim;
+  if (f->n_porous == 0) return BREACH_OK;
+  const double *por = breach_field_data(f->f_n, 0);
+  const double *dia = breach_field_data(f->f_d, 0);
+  for (breach_idx q = 0; q < f->n_porous; q++) {
+    breach_idx i = f->porous[q];
+    double s = 0;
+    for (int a = 0; a < d; a++) {
+      double r = u[(size_t)i * (size_t)d + (size_t)a] - us[(size_t)i * (size_t)d + (size_t)a];
+      s += r * r;
+    }
+    f->por_n[q] = por[i];
+    f->por_d[q] = dia[i];
+    f->por_s[q] = sqrt(s);
+  }
+  const struct breach_resistance_batch in = {
+      .n = (size_t)f->n_porous, .porosity = f->por_n, .diameter = f->por_d,
+      .speed = f->por_s, .density = f->rho, .viscosity = f->mu};
+  const struct breach_resistance_result out = {.secant = f->por_sec};
+  int rc = breach_resistance_eval(f->law, &in, &out);
+  if (rc) {
+    char why[FLUID_MESSAGE_BYTES];
+    snprintf(why, sizeof why, "%s", breach_error_message(f->ctx));
+    return BREACH_ERROR(f->ctx, rc, "%s: %s", f->name, why);
+  }
+  for (breach_idx q = 0; q < f->n_porous; q++)
+    f->alpha[f->porous[q]] = f->por_n[q] * f->por_sec[q] / f->rho;
+  return BREACH_OK;
+}
+
+/* Stabilisation times and the projections a.grad U and grad p at u, p. */
+static void step_prepare(struct fluid *f, const double *u, const double *p,
+                         double dt)
+{
+  const int d = f->dim;
+  const struct breach_mesh *m = f->mesh;
+  const double *por = breach_field_data(f->f_n, 0);
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_active; q++) {
+    breach_idx i = f->active[q];
+    const double *ui = u + (size_t)i * (size_t)d;
+    double ai[FLUID_MAX_DIM], s = 0;
+    for (int a = 0; a < d; a++) {
+      ai[a] = ui[a] / por[i];
+      s += ai[a] * ai[a];
+    }
+    double h = f->e.havg[i];
+    double base = 2.0 * sqrt(s) / h + 4.0 * f->nu / (h * h) + f->alpha[i];
+    f->tauc[i] = 1.0 / (base + f->stab_conv / dt);
+    f->taup[i] = 1.0 / (base + f->stab_pres / dt);
+    double pc[FLUID_MAX_DIM] = {0}, pp[FLUID_MAX_DIM] = {0};
+    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
+      breach_idx j = m->n2n[k];
+      const double *g = f->e.gij + (size_t)k * (size_t)d;
+      double ag = 0;
+      for (int a = 0; a < d; a++) ag += ai[a] * g[a];
+      for (int a = 0; a < d; a++) {
+        pc[a] += ag * (u[(size_t)j * (size_t)d + (size_t)a] - ui[a]);
+        pp[a] += g[a] * (p[j] - p[i]);
+      }
+    }
+    for (int a = 0; a < d; a++) {
+      f->pic[(size_t)i * (size_t)d + (size_t)a] = pc[a] / f->e.mass[i];
+      f->pip[(size_t)i * (size_t)d + (size_t)a] = pp[a] / f->e.mass[i];
+    }
+  }
+}
+
+/* Momentum right-hand side without the implicit drag on u, per unit
+ * density: gravity, drag towards u_s, pressure of the previous step,
+ * convection with a = u/n, viscosity and OSS stabilisation. */
+static void momentum_rhs(const struct fluid *f, const double *u,
+                         const double *p, const double *us, double *rhs)
+{
+  const int d = f->dim;
+  const struct breach_mesh *m = f->mesh;
+  const double *por = breach_field_data(f->f_n, 0);
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_active; q++) {
+    breach_idx i = f->active[q];
+    const double *ui = u + (size_t)i * (size_t)d;
+    const double mi = f->e.mass[i], ni = por[i];
+    double ai[FLUID_MAX_DIM], r[FLUID_MAX_DIM];
+    for (int a = 0; a < d; a++) {
+      ai[a] = ui[a] / ni;
+      r[a] = mi * (ni * f->g[a] + f->alpha[i] * us[(size_t)i * (size_t)d + (size_t)a]);
+    }
+    double conv[FLUID_MAX_DIM] = {0}, stab[FLUID_MAX_DIM] = {0};
+    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
+      breach_idx j = m->n2n[k];
+      const double *g = f->e.gij + (size_t)k * (size_t)d;
+      const double *gt = f->e.gji + (size_t)k * (size_t)d;
+      const double *L = f->e.lap + (size_t)k * (size_t)(d * d);
+      double ag = 0, agt = 0, ala = 0;
+      for (int a = 0; a < d; a++) {
+        ag += ai[a] * g[a];
+        agt += ai[a] * gt[a];
+        for (int c = 0; c < d; c++) ala += ai[a] * L[a * d + c] * ai[c];
+      }
+      const double visc = f->nu * f->e.lsc[k], dpj = ni / f->rho * (p[j] - p[i]);
+      for (int a = 0; a < d; a++) {
+        double du = u[(size_t)j * (size_t)d + (size_t)a] - ui[a];
+        conv[a] += (ag + visc) * du + dpj * g[a];
+        stab[a] += ala * du - agt * f->pic[(size_t)j * (size_t)d + (size_t)a];
+      }
+    }
+    for (int a = 0; a < d; a++)
+      rhs[(size_t)i * (size_t)d + (size_t)a] = r[a] - conv[a] - f->tauc[i] * stab[a];
+  }
+}
+
+/* u = (m u0 + c dt r) / (m (1 + c dt alpha)) on the active nodes. */
+static void rk_update(const struct fluid *f, const double *u0, const double *r,
+                      double cdt, double *u)
+{
+  const int d = f->dim;
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_active; q++) {
+    breach_idx i = f->active[q];
+    const double mi = f->e.mass[i], den = mi * (1.0 + cdt * f->alpha[i]);
+    for (int a = 0; a < d; a++) {
+      size_t x = (size_t)i * (size_t)d + (size_t)a;
+      u[x] = (mi * u0[x] + cdt * r[x]) / den;
+    }
+  }
+}
+
+static int momentum(struct fluid *f, const double *p, const double *us,
+                    double dt, double *ustar)
+{
+  const int d = f->dim;
+  const size_t nd = (size_t)f->n * (size_t)d;
+  memcpy(f->uk, f->u0, nd * sizeof *f->uk);
+  memset(f->acc, 0, nd * sizeof *f->acc);
+  for (int s = 0; s < 4; s++) {
+    momentum_rhs(f, f->uk, p, us, f->rhs);
+#pragma omp parallel for schedule(static)
+    for (breach_idx q = 0; q < f->n_active; q++) {
+      breach_idx i = f->active[q];
+      for (int a = 0; a < d; a++) {
+        size_t x = (size_t)i * (size_t)d + (size_t)a;
+        f->acc[x] += RK_W[s] * f->rhs[x];
+      }
+    }
+    if (s < 3) {
+      rk_update(f, f->u0, f->rhs, RK_C[s] * dt, f->uk);
+      fluid_bc_apply(f, f->uk);
+    }
+  }
+  rk_update(f, f->u0, f->acc, dt, ustar);
+  fluid_bc_apply(f, ustar);
+  return BREACH_OK;
+}
+
+/* Pressure increment: (dt' + tau) n L dp = -rho D u* - tau n (L p - P pi),
+ * dt' = dt / (1 + dt alpha); Dirichlet rows where the pressure is given. */
+static int pressure(struct fluid *f, const double *ustar, const double *p,
+                    double dt)
+{
+  const int d = f->dim;
+  const struct breach_mesh *m = f->mesh;
+  const double *por = breach_field_data(f->f_n, 0);
+  double *val = f->A->val;
+#pragma omp parallel for schedule(static)
+  for (breach_idx i = 0; i < f->n; i++) {
+    const double ni = por[i];
+    const double wi = ni * (dt / (1.0 + dt * f->alpha[i]) + f->taup[i]);
+    const double ti = ni * f->taup[i];
+    double diag = 0, bi = 0;
+    const double *ui = ustar + (size_t)i * (size_t)d;
+    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
+      breach_idx j = m->n2n[k];
+      const double *g = f->e.gij + (size_t)k * (size_t)d;
+      const double *gt = f->e.gji + (size_t)k * (size_t)d;
+      double div = 0, ppi = 0;
+      for (int a = 0; a < d; a++) {
+        div += g[a] * (ustar[(size_t)j * (size_t)d + (size_t)a] - ui[a]);
+        ppi += gt[a] * f->pip[(size_t)j * (size_t)d + (size_t)a];
+      }
+      bi += -f->rho * div + ti * ppi;
+      if (j == i) continue;
+      const double nj = por[j];
+      const double wj = nj * (dt / (1.0 + dt * f->alpha[j]) + f->taup[j]);
+      const double tij = 0.5 * (ti + nj * f->taup[j]);
+      val[k] = 0.5 * (wi + wj) * f->e.lsc[k];
+      diag -= val[k];
+      bi -= tij * f->e.lsc[k] * (p[j] - p[i]);
+    }
+    val[f->e.diag[i]] = diag;
+    f->b[i] = bi;
+    f->dfix[i] = f->pfixed[i] || (f->pinned && i == 0);
+    f->dp[i] = f->pfixed[i] ? f->pfix[i] - p[i] : 0.0;
+  }
+  BREACH_CALL(breach_csr_dirichlet(f->ctx, f->A, f->dfix, f->dp, f->b));
+  BREACH_CALL(breach_solver_factor(f->solver, f->A));
+  return breach_solver_solve(f->solver, f->b, f->dp);
+}
+
+/* u = u* - dt' n / (rho m) G dp, then the boundary conditions. */
+static void correct(struct fluid *f, const double *ustar, double dt, double *u)
+{
+  const int d = f->dim;
+  const struct breach_mesh *m = f->mesh;
+  const double *por = breach_field_data(f->f_n, 0);
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_active; q++) {
+    breach_idx i = f->active[q];
+    double gp[FLUID_MAX_DIM] = {0};
+    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
+      const double *g = f->e.gij + (size_t)k * (size_t)d;
+      double dpj = f->dp[m->n2n[k]] - f->dp[i];
+      for (int a = 0; a < d; a++) gp[a] += g[a] * dpj;
+    }
+    const double c = dt / (1.0 + dt * f->alpha[i]) * por[i] /
+                     (f->rho * f->e.mass[i]);
+    for (int a = 0; a < d; a++) {
+      size_t x = (size_t)i * (size_t)d + (size_t)a;
+      u[x] = ustar[x] - c * gp[a];
+    }
+  }
+  fluid_bc_apply(f, u);
+}
+
+int fluid_step(struct fluid *f, double t, double dt)
+{
+  (void)t;
+  const size_t nd = (size_t)f->n * (size_t)f->dim;
+  double *u = breach_field_data(f->f_u, 0);
+  double *p = breach_field_data(f->f_p, 0);
+  const double *pold = breach_field_data(f->f_p, 1);
+  const double *us = breach_field_data(f->f_us, 0);
+  memcpy(f->u0, breach_field_data(f->f_u, 1), nd * sizeof *f->u0);
+
+  breach_timer_start(f->t_mom);
+  int rc = porous_update(f, f->u0, us);
+  if (!rc) {
+    step_prepare(f, f->u0, pold, dt);
+    rc = momentum(f, pold, us, dt, u);
+  }
+  breach_timer_stop(f->t_mom);
+  BREACH_CALL(rc);
+
+  breach_timer_start(f->t_pres);
+  rc = pressure(f, u, pold, dt);
+  breach_timer_stop(f->t_pres);
+  BREACH_CALL(rc);
+
+  /* u holds u*: correct it in place through a copy in uk */
+  memcpy(f->uk, u, nd * sizeof *f->uk);
+  correct(f, f->uk, dt, u);
+  for (breach_idx i = 0; i < f->n; i++) p[i] = pold[i] + f->dp[i];
+  return BREACH_OK;
+}

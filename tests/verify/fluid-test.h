@@ -1,0 +1,60 @@
+/* Helpers of the fluid verification tests: run a scene written into the
+ * test's temporary directory and sample nodal fields at points. */
+#ifndef BREACH_FLUID_TEST_H
+#define BREACH_FLUID_TEST_H
+
+#include "fields.h"
+#include "run.h"
+#include "test.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* Open and execute the scene `text` (written as name.yaml); NULL after a
+ * failure, which is recorded. */
+static breach_run *fluid_run(breach_ctx *ctx, const char *name, const char *text)
+{
+  const char *dir = t_tmpdir();
+  char file[256], out[4200];
+  snprintf(file, sizeof file, "%s.yaml", name);
+  const char *scene = t_write_file(dir, file, text);
+  snprintf(out, sizeof out, "%s/out-%s", dir, name);
+  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
+                                 .output_dir = out,
+                                 .progress = BREACH_PROGRESS_NONE};
+  breach_run *run = NULL;
+  if (breach_run_open(ctx, scene, &o, &run)) {
+    t_fail(__FILE__, __LINE__, "open %s: %s", name, breach_error_message(ctx));
+    return NULL;
+  }
+  double t0 = breach_wtime();
+  int rc = breach_run_execute(run);
+  if (rc) {
+    t_fail(__FILE__, __LINE__, "run %s: %s", name, breach_error_message(ctx));
+    breach_run_destroy(&run);
+    return NULL;
+  }
+  printf("  %s: %ld nodes, %ld elements, %ld steps, %.2f s wall\n", name,
+         (long)run->mesh->n_nodes, (long)run->mesh->n_elems, run->clock.steps,
+         breach_wtime() - t0);
+  return run;
+}
+
+/* Component c of nodal field `name` interpolated at x (NaN outside). */
+static double fluid_sample(breach_run *run, const char *name, int c,
+                           const double *x)
+{
+  const struct breach_mesh *m = run->mesh;
+  double bary[4];
+  breach_idx e = breach_mesh_locate(m, x, -1, bary);
+  breach_field *f = breach_fields_find(run->fields, name);
+  if (e < 0 || !f) return NAN;
+  const double *v = breach_field_data(f, 0);
+  int nc = breach_field_ncomp(f);
+  double s = 0;
+  for (int k = 0; k <= m->dim; k++)
+    s += bary[k] * v[(size_t)m->elem[(size_t)e * (size_t)(m->dim + 1) + (size_t)k] * (size_t)nc + (size_t)c];
+  return s;
+}
+
+#endif

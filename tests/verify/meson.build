@@ -1,0 +1,20 @@
+# Verification against analytic solutions and measurements, small sizes:
+# name 'verify/<family>-<case>'.  Each area keeps its own list.
+
+verify_tests = {}
+
+# water: fluid-levelset
+verify_tests += {
+  'fluid-cavity' : files('fluid-cavity.c'),
+}
+
+foreach name, src : verify_tests
+  test('verify/' + name,
+    executable('verify-' + name, src,
+      dependencies : [test_common_dep],
+      export_dynamic : true),
+    suite : 'verify',
+    env : test_env,
+    depends : breach_plugin_targets,
+    timeout : 300)
+endforeach
