@@ -10,6 +10,7 @@
 #include "ctx.h"
 #include "mesh.h"
 #include "registry.h"
+#include "plot.h"
 #include "run.h"
 #include "scene.h"
 
@@ -36,6 +37,9 @@ static const char usage_text[] =
   "  plugins         list the plugins on the search path\n"
   "      -d, --describe NAME   parameters of one plugin (kind-name or name)\n"
   "  mesh FILE       read a mesh and print its quality report\n"
+  "  plot RUN_DIR    PNG images of fields, series and probes of a run\n"
+  "                  (breach plot --help lists its options)\n"
+  "  report RUN_DIR  one HTML page with the scene, figures and timers\n"
   "  doc scene-reference     the scene reference (Markdown) from the schemas\n"
   "  bench NAME [ARGS]  run a benchmark of the build tree (fluid, pfem2,\n"
   "                  mesh, resistance): run time against error\n"
@@ -268,6 +272,9 @@ int main(int argc, char **argv)
   enum breach_progress progress = BREACH_PROGRESS_AUTO;
   int threads = 0;
   int c;
+  /* `breach plot` and `breach report` parse their own options */
+  int plot_status;
+  if (breach_plot_dispatch(argc, argv, &plot_status)) return plot_status;
   /* `breach bench NAME ARGS...` hands its arguments to the benchmark */
   if (argc >= 3 && strcmp(argv[1], "bench") == 0) return cmd_bench(argc - 2, argv + 2);
   if (argc == 2 && strcmp(argv[1], "bench") == 0)
@@ -363,8 +370,8 @@ int main(int argc, char **argv)
                          : usage_error("%s takes one document name", cmd);
   } else {
     static const char *const commands[] = {"run", "check", "plugins", "mesh",
-                                           "doc", "version"};
-    const char *hint = breach_suggest(cmd, commands, 6);
+                                           "doc", "version", "plot", "report"};
+    const char *hint = breach_suggest(cmd, commands, 8);
     if (hint)
       fprintf(stderr, "breach: unknown command '%s' (did you mean '%s'?)\n", cmd, hint);
     else

@@ -16,10 +16,12 @@ core_sources = files(
   'csr.c', 'solver.c', 'resistance.c',
   # constitutive-law services
   'constitutive.c',
+  # plots and reports
+  'plot.c', 'plot-draw.c', 'plot-results.c', 'plot-field.c', 'plot-chart.c', 'report.c',
 )
 
 core_deps = [m_dep, dl_dep, omp_dep, yaml_dep, hdf5_dep, ltdl_dep,
-             suitesparse_dep, sundials_dep, gmsh_dep]
+             suitesparse_dep, sundials_dep, gmsh_dep, cairo_dep]
 
 core_c_args = [
   '-DBREACH_BUILDING_LIBRARY',

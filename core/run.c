@@ -16,6 +16,7 @@
 #include "fields.h"
 #include "mesh.h"
 #include "output.h"
+#include "plot.h"
 #include "registry.h"
 
 /* The scene format this kernel reads (`breach: 1` at the top of a scene). */
@@ -510,6 +511,9 @@ static int open_run(breach_run *run, const char *scene_path,
     rc = breach_output_create(ctx, dir, run->mesh, run->fields, output,
                               o->overwrite, &run->out);
   }
+  /* the scene as run, for `breach report` */
+  if (!rc && !o->check_only)
+    rc = breach_report_copy_scene(ctx, scene_path, dir);
   if (!rc) rc = init_modules(run);
   if (!rc) rc = breach_scene_check_unused(ctx, run->scene);
   if (o->check_only) {

@@ -15,6 +15,8 @@ breach_plugins = {
   'transfer-copy' : [files('transfer/copy.c'), [], true],
   'module-fluid-levelset' : [files('fluid/levelset.c', 'fluid/edges.c',
                                    'fluid/bc.c', 'fluid/step.c'), [], true],
+  'module-pfem2' : [files('structure/pfem2.c', 'structure/pfem2-particles.c',
+                          'structure/pfem2-solve.c'), [], true],
   'module-test-decay' : [files('test/decay.c'), [], false],
   'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
   'resistance-test-abi' : [files('test/abi-law.c'), [], false],

@@ -44,6 +44,12 @@ unit_tests += {
   'constitutive-eval' : files('constitutive-eval.c'),
 }
 
+# structure: pfem2 (the particle stage is compiled into the test)
+unit_tests += {
+  'pfem2-particles' : files('pfem2-particles.c',
+                            '../../plugins/structure/pfem2-particles.c'),
+}
+
 # Every resistance law on the plugin path through the same checks,
 # including the out-of-tree example, built here against this tree's headers
 # exactly as its own meson.build builds it against an installed breach.

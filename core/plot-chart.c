@@ -1,0 +1,850 @@
+/* Charts of CSV columns: any column against any other, several lines with
+ * a legend, measured data as markers; the series and probe files of a run
+ * (docs/output.md) become charts of their columns against t, and a line
+ * probe a profile along its points. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ctx.h"
+#include "plot.h"
+#include "scene.h"
+
+/* [px] default image size and margins (tick labels, title, axis labels). */
+#define CHART_W 800
+#define CHART_H 480
+#define CHART_LEFT 84.0
+#define CHART_RIGHT 28.0
+#define CHART_TOP 48.0
+#define CHART_BOTTOM 62.0
+/* Fraction of the data range left free on each side of the plot area. */
+#define CHART_PAD 0.04
+#define TICKS_MAX 9
+#define FONT_TITLE 17.0
+#define FONT_LABEL 13.0
+/* [px] line width, marker radius, legend row height and swatch length. */
+#define LINE_W 2.0
+#define MARKER_R 4.0
+#define LEGEND_ROW 18.0
+#define LEGEND_SWATCH 26.0
+/* Lines listed in the legend; more would hide the data. */
+#define LEGEND_MAX 12
+/* Relative distance from the line through a probe's end points below which
+ * its points count as lying on it (a line probe, drawn as a profile). */
+#define COLLINEAR_TOL 1e-9
+/* Columns of one chart (fields of a probe times its points). */
+#define CHART_LINES_MAX 64
+/* Most columns of a CSV file. */
+#define CSV_COLS_MAX 4096
+
+/* Okabe and Ito's colour-blind safe qualitative palette (2008). */
+static const double palette[][3] = {
+  {0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451},
+  {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914},
+  {0.941, 0.894, 0.259}, {0.0, 0.0, 0.0},
+};
+#define PALETTE_N (sizeof palette / sizeof palette[0])
+
+/* ------------------------------------------------------------------------ */
+/* CSV */
+
+static bool parse_numbers(char *line, double *v, size_t max, size_t *n)
+{
+  *n = 0;
+  char *p = line;
+  for (;;) {
+    while (*p == ' ' || *p == '\t') p++;
+    char *end;
+    errno = 0;
+    double x = strtod(p, &end);
+    if (end == p) return false;
+    while (*end == ' ' || *end == '\t' || *end == '\r') end++;
+    if (*end != ',' && *end != '\0' && *end != '\n') return false;
+    if (*n < max) v[*n] = x;
+    (*n)++;
+    if (*end != ',') return true;
+    p = end + 1;
+  }
+}
+
+static int split_header(breach_ctx *ctx, struct breach_csv *csv, char *line)
+{
+  size_t n = 1;
+  for (char *p = line; *p; p++) n += *p == ',';
+  BREACH_CHECK(n <= CSV_COLS_MAX, ctx, BREACH_ERR_INPUT, "%s: more than %d "
+               "columns", csv->path, CSV_COLS_MAX);
+  csv->names = breach_calloc(ctx, n, sizeof *csv->names);
+  if (!csv->names) return BREACH_ERR_NOMEM;
+  csv->n_cols = n;
+  char *p = line;
+  for (size_t i = 0; i < n; i++) {
+    char *end = strchr(p, ',');
+    if (end) *end = '\0';
+    while (*p == ' ' || *p == '\t') p++;
+    size_t len = strlen(p);
+    while (len && strchr(" \t\r\n", p[len - 1])) p[--len] = '\0';
+    csv->names[i] = breach_strdup(ctx, p);
+    if (!csv->names[i]) return BREACH_ERR_NOMEM;
+    p = end ? end + 1 : p + len;
+  }
+  return BREACH_OK;
+}
+
+static int numbered_header(breach_ctx *ctx, struct breach_csv *csv, size_t n)
+{
+  csv->names = breach_calloc(ctx, n, sizeof *csv->names);
+  if (!csv->names) return BREACH_ERR_NOMEM;
+  csv->n_cols = n;
+  for (size_t i = 0; i < n; i++) {
+    char name[24];
+    snprintf(name, sizeof name, "%zu", i + 1);
+    csv->names[i] = breach_strdup(ctx, name);
+    if (!csv->names[i]) return BREACH_ERR_NOMEM;
+  }
+  return BREACH_OK;
+}
+
+static int read_impl(breach_ctx *ctx, FILE *f, struct breach_csv *csv)
+{
+  char *line = NULL;
+  size_t cap = 0, rows_cap = 0, lineno = 0;
+  double *rows = NULL;   /* row-major while reading */
+  double *vals = NULL;
+  int rc = BREACH_OK;
+  ssize_t len;
+  while (!rc && (len = getline(&line, &cap, f)) >= 0) {
+    lineno++;
+    char *p = line;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0') continue;
+    size_t n = 0, max = csv->n_cols ? csv->n_cols : 1;
+    if (!vals) vals = breach_calloc(ctx, CSV_COLS_MAX, sizeof *vals);
+    if (!vals) {
+      rc = BREACH_ERR_NOMEM;
+      break;
+    }
+    bool numeric = parse_numbers(p, vals, csv->names ? max : CSV_COLS_MAX, &n);
+    if (!csv->names && numeric && n > CSV_COLS_MAX) {
+      rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s:%zu: more than %d columns",
+                        csv->path, lineno, CSV_COLS_MAX);
+      break;
+    }
+    if (!csv->names) {
+      rc = numeric ? numbered_header(ctx, csv, n) : split_header(ctx, csv, p);
+      if (rc || !numeric) continue;
+    }
+    if (!numeric || n != csv->n_cols) {
+      rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s:%zu: expected %zu numbers "
+                        "separated by commas (columns %s%s...)", csv->path,
+                        lineno, csv->n_cols, csv->names[0],
+                        csv->n_cols > 1 ? ", " : "");
+      break;
+    }
+    if (csv->n_rows == rows_cap) {
+      rows_cap = rows_cap ? 2 * rows_cap : 256;
+      double *q = breach_realloc(ctx, rows, rows_cap * csv->n_cols, sizeof *q);
+      if (!q) {
+        rc = BREACH_ERR_NOMEM;
+        break;
+      }
+      rows = q;
+    }
+    memcpy(rows + csv->n_rows * csv->n_cols, vals, csv->n_cols * sizeof *vals);
+    csv->n_rows++;
+  }
+  free(line);
+  free(vals);
+  if (!rc && ferror(f))
+    rc = BREACH_ERROR(ctx, BREACH_ERR_IO, "%s: %s", csv->path, strerror(errno));
+  if (!rc && !csv->names)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: no header and no data", csv->path);
+  if (!rc) {
+    csv->v = breach_calloc(ctx, csv->n_rows * csv->n_cols + 1, sizeof *csv->v);
+    if (!csv->v) rc = BREACH_ERR_NOMEM;
+    for (size_t i = 0; !rc && i < csv->n_rows; i++)
+      for (size_t c = 0; c < csv->n_cols; c++)
+        csv->v[c * csv->n_rows + i] = rows[i * csv->n_cols + c];
+  }
+  free(rows);
+  return rc;
+}
+
+int breach_csv_read(breach_ctx *ctx, const char *path, struct breach_csv *csv)
+{
+  memset(csv, 0, sizeof *csv);
+  csv->path = breach_strdup(ctx, path);
+  if (!csv->path) return BREACH_ERR_NOMEM;
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    int rc = BREACH_ERROR(ctx, BREACH_ERR_IO, "cannot read %s: %s", path,
+                          strerror(errno));
+    breach_csv_free(csv);
+    return rc;
+  }
+  int rc = read_impl(ctx, f, csv);
+  fclose(f);
+  if (rc) breach_csv_free(csv);
+  return rc;
+}
+
+void breach_csv_free(struct breach_csv *csv)
+{
+  for (size_t i = 0; csv->names && i < csv->n_cols; i++) free(csv->names[i]);
+  free(csv->names);
+  free(csv->v);
+  free(csv->path);
+  memset(csv, 0, sizeof *csv);
+}
+
+int breach_csv_column(breach_ctx *ctx, const struct breach_csv *csv,
+                      const char *name, size_t *col)
+{
+  for (size_t i = 0; i < csv->n_cols; i++)
+    if (strcmp(csv->names[i], name) == 0) {
+      *col = i;
+      return BREACH_OK;
+    }
+  char list[512] = "";
+  size_t used = 0;
+  for (size_t i = 0; i < csv->n_cols && used < sizeof list; i++)
+    used += (size_t)snprintf(list + used, sizeof list - used, "%s%s",
+                             i ? ", " : "", csv->names[i]);
+  const char *hint = breach_suggest(name, (const char *const *)csv->names, csv->n_cols);
+  return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: no column '%s' (%s%s%scolumns: "
+                      "%s)", csv->path, name, hint ? "did you mean '" : "",
+                      hint ? hint : "", hint ? "'? " : "", list);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Chart */
+
+static void data_range(const struct breach_chart *c, bool y, double *lo, double *hi)
+{
+  *lo = INFINITY;
+  *hi = -INFINITY;
+  for (size_t l = 0; l < c->n_lines; l++)
+    for (size_t i = 0; i < c->lines[l].n; i++) {
+      double x = c->lines[l].x[i], v = c->lines[l].y[i];
+      if (!isfinite(x) || !isfinite(v)) continue;
+      *lo = fmin(*lo, y ? v : x);
+      *hi = fmax(*hi, y ? v : x);
+    }
+  if (!isfinite(*lo)) *lo = 0, *hi = 1;
+  double w = *hi - *lo;
+  if (!(w > 1e-12 * fmax(1.0, fmax(fabs(*lo), fabs(*hi))))) {
+    double d = 0.05 * fmax(1.0, fabs(*lo));
+    *lo -= d;
+    *hi += d;
+    return;
+  }
+  *lo -= CHART_PAD * w;
+  *hi += CHART_PAD * w;
+}
+
+static double xpx(const struct breach_chart_frame *f, double x)
+{
+  return f->left + (x - f->xmin) / (f->xmax - f->xmin) * f->w;
+}
+
+static double ypx(const struct breach_chart_frame *f, double y)
+{
+  return f->top + (f->ymax - y) / (f->ymax - f->ymin) * f->h;
+}
+
+static void chart_axes(cairo_t *cr, const struct breach_chart *c,
+                       const struct breach_chart_frame *f)
+{
+  double t[TICKS_MAX + 2];
+  char label[32];
+  breach_plot_font(cr, FONT_LABEL, false);
+  cairo_set_line_width(cr, 1.0);
+  size_t n = breach_plot_ticks(f->xmin, f->xmax, TICKS_MAX, t);
+  double step = n > 1 ? t[1] - t[0] : 1;
+  for (size_t i = 0; i < n; i++) {
+    double px = xpx(f, t[i]);
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_move_to(cr, px, f->top);
+    cairo_line_to(cr, px, f->top + f->h);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, px, f->top + f->h);
+    cairo_line_to(cr, px, f->top + f->h + 6);
+    cairo_stroke(cr);
+    breach_plot_tick_label(t[i], step, label, sizeof label);
+    breach_plot_text(cr, px, f->top + f->h + 9, 0.5, 0, label);
+  }
+  n = breach_plot_ticks(f->ymin, f->ymax, TICKS_MAX, t);
+  step = n > 1 ? t[1] - t[0] : 1;
+  for (size_t i = 0; i < n; i++) {
+    double py = ypx(f, t[i]);
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_move_to(cr, f->left, py);
+    cairo_line_to(cr, f->left + f->w, py);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, f->left - 6, py);
+    cairo_line_to(cr, f->left, py);
+    cairo_stroke(cr);
+    breach_plot_tick_label(t[i], step, label, sizeof label);
+    breach_plot_text(cr, f->left - 9, py, 1, 0.5, label);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, f->left, f->top, f->w, f->h);
+  cairo_stroke(cr);
+  if (c->xlabel)
+    breach_plot_text(cr, f->left + 0.5 * f->w, f->top + f->h + 30, 0.5, 0, c->xlabel);
+  if (c->ylabel) {
+    cairo_save(cr);
+    cairo_translate(cr, 16, f->top + 0.5 * f->h);
+    cairo_rotate(cr, -M_PI / 2);
+    breach_plot_text(cr, 0, 0, 0.5, 0.5, c->ylabel);
+    cairo_restore(cr);
+  }
+  if (c->title) {
+    breach_plot_font(cr, FONT_TITLE, true);
+    breach_plot_text(cr, f->left + 0.5 * f->w, 14, 0.5, 0, c->title);
+  }
+}
+
+static void chart_line(cairo_t *cr, const struct breach_chart_line *l,
+                       const struct breach_chart_frame *f, const double *rgb)
+{
+  cairo_new_path(cr);
+  bool pen = false;
+  for (size_t i = 0; i < l->n; i++) {
+    if (!isfinite(l->x[i]) || !isfinite(l->y[i])) {
+      pen = false;
+      continue;
+    }
+    double px = xpx(f, l->x[i]), py = ypx(f, l->y[i]);
+    if (l->markers) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, px, py, MARKER_R, 0, 2 * M_PI);
+    } else if (pen) {
+      cairo_line_to(cr, px, py);
+    } else {
+      cairo_move_to(cr, px, py);
+      pen = true;
+    }
+  }
+  cairo_set_source_rgb(cr, rgb[0], rgb[1], rgb[2]);
+  cairo_set_line_width(cr, l->markers ? 1.5 : LINE_W);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_stroke(cr);
+}
+
+static const double *line_colour(const struct breach_chart *c, size_t l)
+{
+  static const double black[3] = {0, 0, 0};
+  if (c->lines[l].markers) return black;
+  size_t k = 0;
+  for (size_t i = 0; i < l; i++) k += !c->lines[i].markers;
+  return palette[k % PALETTE_N];
+}
+
+static void chart_legend(cairo_t *cr, const struct breach_chart *c,
+                         const struct breach_chart_frame *f)
+{
+  size_t n = 0;
+  double wmax = 0;
+  breach_plot_font(cr, FONT_LABEL, false);
+  for (size_t l = 0; l < c->n_lines && n < LEGEND_MAX; l++) {
+    if (!c->lines[l].label) continue;
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, c->lines[l].label, &e);
+    wmax = fmax(wmax, e.x_advance);
+    n++;
+  }
+  if (n == 0 || (n == 1 && c->n_lines == 1)) return;
+  double bw = wmax + LEGEND_SWATCH + 22, bh = (double)n * LEGEND_ROW + 10;
+  double bx = f->left + f->w - bw - 8, by = f->top + 8;
+  cairo_rectangle(cr, bx, by, bw, bh);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+  size_t row = 0;
+  for (size_t l = 0; l < c->n_lines && row < n; l++) {
+    if (!c->lines[l].label) continue;
+    double y = by + 5 + (row + 0.5) * LEGEND_ROW;
+    const double *rgb = line_colour(c, l);
+    cairo_set_source_rgb(cr, rgb[0], rgb[1], rgb[2]);
+    if (c->lines[l].markers) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, bx + 8 + 0.5 * LEGEND_SWATCH, y, MARKER_R, 0, 2 * M_PI);
+      cairo_set_line_width(cr, 1.5);
+    } else {
+      cairo_move_to(cr, bx + 8, y);
+      cairo_line_to(cr, bx + 8 + LEGEND_SWATCH, y);
+      cairo_set_line_width(cr, LINE_W);
+    }
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    breach_plot_text(cr, bx + 14 + LEGEND_SWATCH, y, 0, 0.5, c->lines[l].label);
+    row++;
+  }
+}
+
+int breach_chart_render(breach_ctx *ctx, const struct breach_chart *c,
+                        cairo_surface_t **image, struct breach_chart_frame *frame)
+{
+  *image = NULL;
+  int w = c->width > 0 ? c->width : CHART_W, h = c->height > 0 ? c->height : CHART_H;
+  struct breach_chart_frame f = {
+    .left = CHART_LEFT, .top = CHART_TOP,
+    .w = w - CHART_LEFT - CHART_RIGHT, .h = h - CHART_TOP - CHART_BOTTOM,
+  };
+  BREACH_CHECK(f.w > 0 && f.h > 0, ctx, BREACH_ERR_ARG, "a chart of %d x %d "
+               "pixels has no room for its axes", w, h);
+  data_range(c, false, &f.xmin, &f.xmax);
+  data_range(c, true, &f.ymin, &f.ymax);
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    return BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "cannot create a %d x %d image", w, h);
+  }
+  cairo_t *cr = cairo_create(s);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  chart_axes(cr, c, &f);
+  cairo_save(cr);
+  cairo_rectangle(cr, f.left, f.top, f.w, f.h);
+  cairo_clip(cr);
+  for (size_t l = 0; l < c->n_lines; l++)
+    chart_line(cr, &c->lines[l], &f, line_colour(c, l));
+  cairo_restore(cr);
+  chart_legend(cr, c, &f);
+  cairo_destroy(cr);
+  cairo_surface_flush(s);
+  *image = s;
+  if (frame) *frame = f;
+  return BREACH_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Series, probes and reference data */
+
+/* A field's unit for a column name: "velocity_x" and "stress[1]" are
+ * components of "velocity" and "stress". */
+static void column_label(breach_results *r, const char *col, char *buf, size_t size)
+{
+  if (strcmp(col, "t") == 0) {
+    snprintf(buf, size, "t [s]");
+    return;
+  }
+  if (strcmp(col, "x") == 0 || strcmp(col, "y") == 0 || strcmp(col, "z") == 0 ||
+      strcmp(col, "s") == 0) {
+    snprintf(buf, size, "%s [m]", strcmp(col, "s") == 0 ? "distance along the probe" : col);
+    return;
+  }
+  char base[128];
+  snprintf(base, sizeof base, "%s", col);
+  const char *unit = r ? breach_results_unit(r, base) : "";
+  size_t len = strlen(base);
+  if (!unit[0] && len > 2 && base[len - 2] == '_' && strchr("xyz", base[len - 1])) {
+    base[len - 2] = '\0';
+    unit = r ? breach_results_unit(r, base) : "";
+  }
+  char *bracket = strchr(base, '[');
+  if (!unit[0] && bracket) {
+    *bracket = '\0';
+    unit = r ? breach_results_unit(r, base) : "";
+  }
+  if (unit[0] && strcmp(unit, "1") != 0) snprintf(buf, size, "%s [%s]", col, unit);
+  else snprintf(buf, size, "%s", col);
+}
+
+struct chart_data {
+  struct breach_chart_line lines[CHART_LINES_MAX];
+  char labels[CHART_LINES_MAX][160];
+  double *owned[CHART_LINES_MAX * 2];
+  size_t n_owned;
+  size_t n_lines;
+  struct breach_csv refs[8];
+  size_t n_refs;
+};
+
+static void chart_data_free(struct chart_data *d)
+{
+  for (size_t i = 0; i < d->n_owned; i++) free(d->owned[i]);
+  for (size_t i = 0; i < d->n_refs; i++) breach_csv_free(&d->refs[i]);
+}
+
+static struct breach_chart_line *add_line(breach_ctx *ctx, struct chart_data *d)
+{
+  if (d->n_lines == CHART_LINES_MAX) {
+    BREACH_ERROR(ctx, BREACH_ERR_INPUT, "more than %d lines in one chart "
+                 "(choose columns with --y or a point with --point)",
+                 CHART_LINES_MAX);
+    return NULL;
+  }
+  struct breach_chart_line *l = &d->lines[d->n_lines];
+  memset(l, 0, sizeof *l);
+  l->label = d->labels[d->n_lines];
+  d->n_lines++;
+  return l;
+}
+
+/* --reference FILE or FILE:XCOL,YCOL: measured points as markers. */
+static int add_reference(breach_ctx *ctx, struct chart_data *d, const char *spec)
+{
+  BREACH_CHECK(d->n_refs < sizeof d->refs / sizeof d->refs[0], ctx,
+               BREACH_ERR_INPUT, "too many --reference files");
+  char path[4096], xc[128] = "", yc[128] = "";
+  snprintf(path, sizeof path, "%s", spec);
+  char *colon = strrchr(path, ':');
+  if (colon && strchr(colon, ',')) {
+    *colon = '\0';
+    char *comma = strchr(colon + 1, ',');
+    *comma = '\0';
+    snprintf(xc, sizeof xc, "%s", colon + 1);
+    snprintf(yc, sizeof yc, "%s", comma + 1);
+  }
+  struct breach_csv *csv = &d->refs[d->n_refs];
+  BREACH_CALL(breach_csv_read(ctx, path, csv));
+  d->n_refs++;
+  size_t cx = 0, cy = 1;
+  if (xc[0]) BREACH_CALL(breach_csv_column(ctx, csv, xc, &cx));
+  if (yc[0]) BREACH_CALL(breach_csv_column(ctx, csv, yc, &cy));
+  BREACH_CHECK(csv->n_cols >= 2, ctx, BREACH_ERR_INPUT, "%s: a reference file "
+               "has two columns, x and y", path);
+  struct breach_chart_line *l = add_line(ctx, d);
+  if (!l) return BREACH_ERR_INPUT;
+  l->x = csv->v + cx * csv->n_rows;
+  l->y = csv->v + cy * csv->n_rows;
+  l->n = csv->n_rows;
+  l->markers = true;
+  const char *base = strrchr(path, '/');
+  snprintf(d->labels[d->n_lines - 1], sizeof d->labels[0], "%.80s (%.60s)",
+           base ? base + 1 : path, csv->names[cy]);
+  return BREACH_OK;
+}
+
+static int finish_chart(breach_ctx *ctx, struct chart_data *d, const char *title,
+                        const char *xlabel, const char *ylabel,
+                        const char *const *refs, size_t n_refs, int width,
+                        cairo_surface_t **image)
+{
+  for (size_t i = 0; i < n_refs; i++) BREACH_CALL(add_reference(ctx, d, refs[i]));
+  struct breach_chart c = {
+    .title = title, .xlabel = xlabel, .ylabel = ylabel, .lines = d->lines,
+    .n_lines = d->n_lines, .width = width,
+    .height = width > 0 ? width * CHART_H / CHART_W : 0,
+  };
+  return breach_chart_render(ctx, &c, image, NULL);
+}
+
+static void y_label(breach_results *r, const struct breach_csv *csv,
+                    const size_t *cols, size_t n, char *buf, size_t size)
+{
+  if (n == 1) {
+    column_label(r, csv->names[cols[0]], buf, size);
+    return;
+  }
+  size_t used = 0;
+  buf[0] = '\0';
+  for (size_t i = 0; i < n && used < size; i++) {
+    char one[160];
+    column_label(r, csv->names[cols[i]], one, sizeof one);
+    used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? ", " : "", one);
+  }
+}
+
+/* Columns named in a comma-separated list, or every column but the
+ * excluded ones (first `skip` columns and the x column). */
+static int pick_columns(breach_ctx *ctx, const struct breach_csv *csv,
+                        const char *list, size_t skip, size_t xcol,
+                        size_t *cols, size_t *n)
+{
+  *n = 0;
+  if (!list) {
+    for (size_t c = skip; c < csv->n_cols && *n < CHART_LINES_MAX; c++)
+      if (c != xcol) cols[(*n)++] = c;
+    BREACH_CHECK(*n > 0, ctx, BREACH_ERR_INPUT, "%s has no column to plot",
+                 csv->path);
+    return BREACH_OK;
+  }
+  char buf[1024];
+  snprintf(buf, sizeof buf, "%s", list);
+  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    BREACH_CHECK(*n < CHART_LINES_MAX, ctx, BREACH_ERR_INPUT, "--y: too many "
+                 "columns");
+    BREACH_CALL(breach_csv_column(ctx, csv, tok, &cols[*n]));
+    (*n)++;
+  }
+  return BREACH_OK;
+}
+
+static int csv_path(breach_ctx *ctx, const char *dir, const char *prefix,
+                    const char *name, char *buf, size_t size)
+{
+  BREACH_CHECK(name[0] && !strchr(name, '/'), ctx, BREACH_ERR_INPUT,
+               "'%s' is not a %s name", name, prefix);
+  snprintf(buf, size, "%s/%s-%s.csv", dir, prefix, name);
+  return BREACH_OK;
+}
+
+static int series_impl(breach_ctx *ctx, breach_results *r, struct breach_csv *csv,
+                       struct chart_data *d, const char *name, const char *xcol,
+                       const char *ycols, const char *const *refs,
+                       size_t n_refs, int width, cairo_surface_t **image)
+{
+  size_t cx = 0, cols[CHART_LINES_MAX], n = 0;
+  if (xcol) BREACH_CALL(breach_csv_column(ctx, csv, xcol, &cx));
+  BREACH_CALL(pick_columns(ctx, csv, ycols, 0, cx, cols, &n));
+  for (size_t i = 0; i < n; i++) {
+    struct breach_chart_line *l = add_line(ctx, d);
+    if (!l) return BREACH_ERR_INPUT;
+    l->x = csv->v + cx * csv->n_rows;
+    l->y = csv->v + cols[i] * csv->n_rows;
+    l->n = csv->n_rows;
+    snprintf(d->labels[d->n_lines - 1], sizeof d->labels[0], "%s", csv->names[cols[i]]);
+  }
+  char title[192], xl[160], yl[512];
+  snprintf(title, sizeof title, "series %s", name);
+  column_label(r, csv->names[cx], xl, sizeof xl);
+  y_label(r, csv, cols, n, yl, sizeof yl);
+  return finish_chart(ctx, d, title, xl, yl, refs, n_refs, width, image);
+}
+
+int breach_plot_series_chart(breach_ctx *ctx, breach_results *r, const char *dir,
+                             const char *name, const char *xcol,
+                             const char *ycols, const char *const *refs,
+                             size_t n_refs, int width, cairo_surface_t **image)
+{
+  *image = NULL;
+  char path[4096];
+  BREACH_CALL(csv_path(ctx, dir, "series", name, path, sizeof path));
+  struct breach_csv csv;
+  BREACH_CALL(breach_csv_read(ctx, path, &csv));
+  struct chart_data *d = breach_calloc(ctx, 1, sizeof *d);
+  int rc = d ? series_impl(ctx, r, &csv, d, name, xcol, ycols, refs, n_refs,
+                           width, image)
+             : BREACH_ERR_NOMEM;
+  if (d) chart_data_free(d);
+  free(d);
+  breach_csv_free(&csv);
+  return rc;
+}
+
+/* A probe file's layout: t, point, coordinates, then the field columns. */
+struct probe_layout {
+  size_t t, point, coord[3], n_coord, first_field;
+  size_t n_points;
+  bool line;             /* every point on the segment from the first to the last */
+};
+
+static int probe_layout(breach_ctx *ctx, const struct breach_csv *csv,
+                        struct probe_layout *p)
+{
+  memset(p, 0, sizeof *p);
+  BREACH_CALL(breach_csv_column(ctx, csv, "t", &p->t));
+  BREACH_CALL(breach_csv_column(ctx, csv, "point", &p->point));
+  static const char *const axes[] = {"x", "y", "z"};
+  for (size_t c = 0; c < csv->n_cols; c++)
+    for (int a = 0; a < 3; a++)
+      if (strcmp(csv->names[c], axes[a]) == 0) {
+        p->coord[a] = c;
+        p->n_coord = (size_t)a + 1 > p->n_coord ? (size_t)a + 1 : p->n_coord;
+        p->first_field = c + 1 > p->first_field ? c + 1 : p->first_field;
+      }
+  BREACH_CHECK(p->n_coord >= 2 && p->first_field < csv->n_cols, ctx,
+               BREACH_ERR_INPUT, "%s is not a probe file (t, point, x, y, "
+               "fields...)", csv->path);
+  const double *pt = csv->v + p->point * csv->n_rows;
+  for (size_t i = 0; i < csv->n_rows; i++)
+    if (pt[i] >= 0 && pt[i] + 1 > (double)p->n_points) p->n_points = (size_t)pt[i] + 1;
+  /* collinear when every point lies on the segment of the first and last */
+  if (p->n_points >= 3 && csv->n_rows >= p->n_points) {
+    /* the first sample's rows are points 0 .. n - 1 in order */
+    double a[3] = {0}, b[3] = {0};
+    for (size_t d = 0; d < p->n_coord; d++) {
+      const double *col = csv->v + p->coord[d] * csv->n_rows;
+      a[d] = col[0];
+      b[d] = col[p->n_points - 1];
+    }
+    double len = 0;
+    for (size_t d = 0; d < 3; d++) len += (b[d] - a[d]) * (b[d] - a[d]);
+    len = sqrt(len);
+    p->line = len > 0;
+    for (size_t i = 1; p->line && i + 1 < p->n_points; i++) {
+      double dist2 = 0, tproj = 0, q[3] = {0};
+      for (size_t d = 0; d < p->n_coord; d++) q[d] = csv->v[p->coord[d] * csv->n_rows + i];
+      for (size_t d = 0; d < 3; d++) tproj += (q[d] - a[d]) * (b[d] - a[d]) / (len * len);
+      for (size_t d = 0; d < 3; d++) {
+        double e = q[d] - a[d] - tproj * (b[d] - a[d]);
+        dist2 += e * e;
+      }
+      p->line = sqrt(dist2) <= COLLINEAR_TOL * len;
+    }
+  }
+  return BREACH_OK;
+}
+
+static double *owned(breach_ctx *ctx, struct chart_data *d, size_t n)
+{
+  if (d->n_owned == sizeof d->owned / sizeof d->owned[0]) return NULL;
+  double *p = breach_calloc(ctx, n ? n : 1, sizeof *p);
+  if (p) d->owned[d->n_owned++] = p;
+  return p;
+}
+
+static int probe_history(breach_ctx *ctx, const struct breach_csv *csv,
+                         const struct probe_layout *p, struct chart_data *d,
+                         const size_t *cols, size_t n, long point)
+{
+  for (size_t k = 0; k < p->n_points; k++) {
+    if (point >= 0 && (size_t)point != k) continue;
+    size_t rows = 0;
+    for (size_t i = 0; i < csv->n_rows; i++)
+      rows += csv->v[p->point * csv->n_rows + i] == (double)k;
+    for (size_t c = 0; c < n; c++) {
+      struct breach_chart_line *l = add_line(ctx, d);
+      double *x = l ? owned(ctx, d, rows) : NULL, *y = x ? owned(ctx, d, rows) : NULL;
+      if (!y) return l ? BREACH_ERR_NOMEM : BREACH_ERR_INPUT;
+      size_t m = 0, first = 0;
+      for (size_t i = 0; i < csv->n_rows; i++) {
+        if (csv->v[p->point * csv->n_rows + i] != (double)k) continue;
+        if (m == 0) first = i;
+        x[m] = csv->v[p->t * csv->n_rows + i];
+        y[m++] = csv->v[cols[c] * csv->n_rows + i];
+      }
+      l->x = x;
+      l->y = y;
+      l->n = m;
+      char where[96] = "";
+      if (m)
+        snprintf(where, sizeof where, " at (%g, %g)",
+                 csv->v[p->coord[0] * csv->n_rows + first],
+                 csv->v[p->coord[1] * csv->n_rows + first]);
+      snprintf(d->labels[d->n_lines - 1], sizeof d->labels[0], "%s%s%s", n > 1 ||
+               p->n_points == 1 ? csv->names[cols[c]] : "",
+               n > 1 || p->n_points == 1 ? (p->n_points > 1 ? "," : "") : "",
+               p->n_points > 1 ? where : "");
+    }
+  }
+  BREACH_CHECK(d->n_lines > 0, ctx, BREACH_ERR_INPUT, "--point %ld: %s has "
+               "points 0 to %zu", point, csv->path, p->n_points - 1);
+  return BREACH_OK;
+}
+
+/* The profile at the sample time nearest to t (or the last), against the
+ * distance from the first point or one coordinate. */
+static int probe_profile(breach_ctx *ctx, const struct breach_csv *csv,
+                         const struct probe_layout *p, struct chart_data *d,
+                         const size_t *cols, size_t n, size_t xaxis,
+                         bool time_set, double t, double *t_used)
+{
+  const double *tc = csv->v + p->t * csv->n_rows;
+  BREACH_CHECK(csv->n_rows > 0, ctx, BREACH_ERR_INPUT, "%s has no samples yet",
+               csv->path);
+  double lo = tc[0], hi = tc[0], best = tc[csv->n_rows - 1];
+  for (size_t i = 0; i < csv->n_rows; i++) {
+    lo = fmin(lo, tc[i]);
+    hi = fmax(hi, tc[i]);
+    if (time_set && fabs(tc[i] - t) < fabs(best - t)) best = tc[i];
+  }
+  /* half the mean sampling interval: a time beyond it is not in the file */
+  double tol = csv->n_rows > p->n_points ? 0.5 * (hi - lo) * (double)p->n_points /
+                                               (double)(csv->n_rows - p->n_points)
+                                         : 1e-9 * fmax(1.0, fabs(hi));
+  BREACH_CHECK(!time_set || (t >= lo - tol && t <= hi + tol), ctx,
+               BREACH_ERR_INPUT, "--time %g s is outside the samples of %s "
+               "(%g s to %g s)", t, csv->path, lo, hi);
+  *t_used = best;
+  for (size_t c = 0; c < n; c++) {
+    struct breach_chart_line *l = add_line(ctx, d);
+    double *x = l ? owned(ctx, d, p->n_points) : NULL;
+    double *y = x ? owned(ctx, d, p->n_points) : NULL;
+    if (!y) return l ? BREACH_ERR_NOMEM : BREACH_ERR_INPUT;
+    size_t m = 0;
+    double x0[3] = {0};
+    bool have0 = false;
+    for (size_t i = 0; i < csv->n_rows && m < p->n_points; i++) {
+      if (tc[i] != best) continue;
+      double q[3] = {0};
+      for (size_t a = 0; a < p->n_coord; a++) q[a] = csv->v[p->coord[a] * csv->n_rows + i];
+      if (!have0) {
+        memcpy(x0, q, sizeof q);
+        have0 = true;
+      }
+      x[m] = xaxis < 3 ? q[xaxis]
+                       : sqrt((q[0] - x0[0]) * (q[0] - x0[0]) + (q[1] - x0[1]) * (q[1] - x0[1]) +
+                              (q[2] - x0[2]) * (q[2] - x0[2]));
+      y[m++] = csv->v[cols[c] * csv->n_rows + i];
+    }
+    l->x = x;
+    l->y = y;
+    l->n = m;
+    snprintf(d->labels[d->n_lines - 1], sizeof d->labels[0], "%s", csv->names[cols[c]]);
+  }
+  return BREACH_OK;
+}
+
+static int probe_impl(breach_ctx *ctx, breach_results *r, struct breach_csv *csv,
+                      struct chart_data *d, const char *name, const char *xcol,
+                      const char *ycols, long point, bool time_set, double t,
+                      const char *const *refs, size_t n_refs, int width,
+                      cairo_surface_t **image)
+{
+  struct probe_layout p;
+  BREACH_CALL(probe_layout(ctx, csv, &p));
+  size_t cols[CHART_LINES_MAX], n = 0;
+  BREACH_CALL(pick_columns(ctx, csv, ycols, p.first_field, (size_t)-1, cols, &n));
+  /* x axis: t (history), s (distance along the points), x, y or z */
+  bool profile = p.line;
+  size_t xaxis = 3;
+  if (xcol) {
+    static const char *const names[] = {"t", "s", "x", "y", "z"};
+    size_t k = 0;
+    while (k < 5 && strcmp(xcol, names[k]) != 0) k++;
+    if (k == 5) {
+      const char *hint = breach_suggest(xcol, names, 5);
+      return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "--x %s: a probe is plotted "
+                          "against t, s (distance along its points), x, y or z%s%s%s",
+                          xcol, hint ? " (did you mean '" : "", hint ? hint : "",
+                          hint ? "'?)" : "");
+    }
+    profile = k != 0;
+    xaxis = k >= 2 ? k - 2 : 3;
+    BREACH_CHECK(xaxis == 3 || xaxis < p.n_coord, ctx, BREACH_ERR_INPUT,
+                 "--x %s: %s has no such coordinate", xcol, csv->path);
+  }
+  char title[192], xl[160], yl[512];
+  y_label(r, csv, cols, n, yl, sizeof yl);
+  if (profile) {
+    double used = 0;
+    BREACH_CALL(probe_profile(ctx, csv, &p, d, cols, n, xaxis, time_set, t, &used));
+    snprintf(title, sizeof title, "probe %s at t = %g s", name, used);
+    column_label(r, xaxis == 3 ? "s" : (const char *[]){"x", "y", "z"}[xaxis], xl,
+                 sizeof xl);
+  } else {
+    BREACH_CALL(probe_history(ctx, csv, &p, d, cols, n, point));
+    snprintf(title, sizeof title, "probe %s", name);
+    column_label(r, "t", xl, sizeof xl);
+  }
+  return finish_chart(ctx, d, title, xl, yl, refs, n_refs, width, image);
+}
+
+int breach_plot_probe_chart(breach_ctx *ctx, breach_results *r, const char *dir,
+                            const char *name, const char *xcol,
+                            const char *ycols, long point, bool time_set,
+                            double t, const char *const *refs, size_t n_refs,
+                            int width, cairo_surface_t **image)
+{
+  *image = NULL;
+  char path[4096];
+  BREACH_CALL(csv_path(ctx, dir, "probe", name, path, sizeof path));
+  struct breach_csv csv;
+  BREACH_CALL(breach_csv_read(ctx, path, &csv));
+  struct chart_data *d = breach_calloc(ctx, 1, sizeof *d);
+  int rc = d ? probe_impl(ctx, r, &csv, d, name, xcol, ycols, point, time_set,
+                          t, refs, n_refs, width, image)
+             : BREACH_ERR_NOMEM;
+  if (d) chart_data_free(d);
+  free(d);
+  breach_csv_free(&csv);
+  return rc;
+}

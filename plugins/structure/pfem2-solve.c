@@ -1,0 +1,590 @@
+/* pfem2 implicit step: backward Euler without convection (the particles
+ * moved the material), P1/P1 velocity and pressure per node, monolithic and
+ * symmetric in its Galerkin part, with the rockfill viscosity from the
+ * constitutive law iterated to convergence (Picard).
+ *
+ * Pressure stabilisation: orthogonal sub-scales of the static momentum
+ * residual r = grad p - f, i.e. the continuity row carries
+ * - sum_parts tau/rho int grad q . (grad p - f - pi), pi the lumped
+ * projection of r from the previous step.  At rest (grad p = f in every
+ * part) r and pi vanish, so a hydrostatic state is an exact discrete
+ * solution; tau = 1 / (1/dt + 4 mu / (rho h^2)) per part, h the element's
+ * smallest height.  Cut elements (nodal phase of both signs) are split at
+ * the zero of the P1 phase and every integral is taken per part with that
+ * part's density, viscosity and tau. */
+#include "pfem2.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* [1] slip walls: penalty on the normal velocity relative to the largest
+ * diagonal entry of the node's velocity block, so that the normal velocity
+ * is 1e-10 of what the unconstrained step would give; axis-aligned walls
+ * touch one diagonal entry only, so the tangential rows keep full
+ * precision. */
+#define SLIP_PENALTY 1e10
+
+static inline const breach_idx *elem_nodes(const struct breach_mesh *m,
+                                           breach_idx e)
+{
+  return m->elem + (size_t)e * (size_t)(m->dim + 1);
+}
+
+static double det3(const double *a, const double *b, const double *c)
+{
+  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
+}
+
+static double det4(const double *r0, const double *r1, const double *r2,
+                   const double *r3)
+{
+  const double *r[4] = {r0, r1, r2, r3};
+  double det = 0;
+  for (int j = 0; j < 4; j++) {
+    double m[3][3];
+    for (int i = 1; i < 4; i++)
+      for (int k = 0, c = 0; k < 4; k++)
+        if (k != j) m[i - 1][c++] = r[i][k];
+    det += (j % 2 ? -1.0 : 1.0) * r0[j] * det3(m[0], m[1], m[2]);
+  }
+  return det;
+}
+
+/* Add the sub-simplex with barycentric vertices B (nv rows of nv) to the
+ * volume and shape-function integrals: a sub-simplex of an element of volume
+ * V has volume V |det B|, and int N_a is its volume times the mean of N_a
+ * over its vertices. */
+static double add_simplex(int nv, double V, const double (*B)[PFEM2_MAX_NV],
+                          double *I)
+{
+  double vol = V * fabs(nv == 3 ? det3(B[0], B[1], B[2])
+                                : det4(B[0], B[1], B[2], B[3]));
+  for (int a = 0; a < nv; a++) {
+    double mean = 0;
+    for (int k = 0; k < nv; k++) mean += B[k][a];
+    I[a] += vol * mean / nv;
+  }
+  return vol;
+}
+
+/* Barycentric coordinates of the zero of the phase on edge (i, j). */
+static void cut_point(int nv, const double *ph, int i, int j, double *b)
+{
+  double t = ph[i] / (ph[i] - ph[j]);
+  for (int k = 0; k < nv; k++) b[k] = 0;
+  b[i] = 1.0 - t;
+  b[j] = t;
+}
+
+double pfem2_rock_part(const struct breach_mesh *m, breach_idx e,
+                       const double *phase, double *I)
+{
+  const int nv = m->dim + 1;
+  const breach_idx *c = elem_nodes(m, e);
+  const double V = m->elem_volume[e];
+  double ph[PFEM2_MAX_NV];
+  int rock[PFEM2_MAX_NV], air[PFEM2_MAX_NV], nr = 0, na = 0;
+  for (int k = 0; k < nv; k++) {
+    ph[k] = phase[c[k]];
+    if (ph[k] < 0) rock[nr++] = k;
+    else air[na++] = k;
+  }
+  for (int a = 0; a < nv; a++) I[a] = nr == nv ? V / nv : 0.0;
+  if (nr == nv) return V;
+  if (nr == 0) return 0.0;
+  double B[PFEM2_MAX_NV][PFEM2_MAX_NV];
+  if (nr == 1 || na == 1) {
+    /* one vertex alone on its side: that side is a simplex of the vertex
+     * and the cut points on its edges */
+    int lone = nr == 1 ? rock[0] : air[0];
+    for (int k = 0; k < nv; k++) B[0][k] = k == lone ? 1.0 : 0.0;
+    for (int j = 0, r = 1; j < nv; j++)
+      if (j != lone) cut_point(nv, ph, lone, j, B[r++]);
+    double sub = add_simplex(nv, V, (const double (*)[PFEM2_MAX_NV])B, I);
+    if (nr == 1) return sub;
+    for (int a = 0; a < nv; a++) I[a] = V / nv - I[a];
+    return V - sub;
+  }
+  /* tetrahedron with two vertices on each side: the rockfill part is a
+   * prism with end triangles (a, p_ac, p_ad) and (b, p_bc, p_bd), split
+   * into three tetrahedra */
+  double P[6][PFEM2_MAX_NV];
+  int a = rock[0], b = rock[1];
+  for (int k = 0; k < nv; k++) {
+    P[0][k] = k == a ? 1.0 : 0.0;
+    P[3][k] = k == b ? 1.0 : 0.0;
+  }
+  cut_point(nv, ph, a, air[0], P[1]);
+  cut_point(nv, ph, a, air[1], P[2]);
+  cut_point(nv, ph, b, air[0], P[4]);
+  cut_point(nv, ph, b, air[1], P[5]);
+  static const int tets[3][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
+  double vol = 0;
+  for (int t = 0; t < 3; t++) {
+    for (int r = 0; r < 4; r++) memcpy(B[r], P[tets[t][r]], sizeof B[r]);
+    vol += add_simplex(nv, V, (const double (*)[PFEM2_MAX_NV])B, I);
+  }
+  return vol;
+}
+
+double pfem2_rock_volume(const struct pfem2 *s, const double *phase)
+{
+  double vol = 0, I[PFEM2_MAX_NV];
+  for (breach_idx e = 0; e < s->mesh->n_elems; e++)
+    vol += pfem2_rock_part(s->mesh, e, phase, I);
+  return vol;
+}
+
+/* ---- boundary conditions ---- */
+
+static int check_keys(struct pfem2 *s, const breach_snode *item,
+                      const char *const *known)
+{
+  for (size_t k = 0; k < breach_snode_size(item); k++) {
+    const char *key = breach_snode_key(item, k);
+    bool ok = false;
+    for (const char *const *w = known; *w; w++) ok = ok || strcmp(*w, key) == 0;
+    BREACH_CHECK(ok, s->ctx, BREACH_ERR_INPUT, "%s: %s: boundaries: unknown "
+                 "key '%s' (expected name, type, value or point)",
+                 breach_snode_where(breach_snode_at(item, k)), s->env->name, key);
+  }
+  return BREACH_OK;
+}
+
+/* Node nearest to x. */
+static breach_idx nearest_node(const struct breach_mesh *m, const double *x)
+{
+  breach_idx best = 0;
+  double best_d = INFINITY;
+  for (breach_idx n = 0; n < m->n_nodes; n++) {
+    double d = 0;
+    for (int k = 0; k < m->dim; k++) {
+      double r = m->x[(size_t)n * (size_t)m->dim + (size_t)k] - x[k];
+      d += r * r;
+    }
+    if (d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  }
+  return best;
+}
+
+static int read_boundary(struct pfem2 *s, const breach_snode *item, size_t i,
+                         int *pressure_points)
+{
+  static const char *const known[] = {"name", "type", "value", "point", NULL};
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, B = dim + 1;
+  const char *where = breach_snode_where(item);
+  BREACH_CHECK(breach_snode_kind(item) == BREACH_SNODE_MAP, s->ctx,
+               BREACH_ERR_INPUT, "%s: %s: boundaries[%zu] must be a map like "
+               "{name: walls, type: slip}", where, s->env->name, i);
+  BREACH_CALL(check_keys(s, item, known));
+  const char *type = breach_snode_text(breach_snode_get(item, "type"));
+  BREACH_CHECK(type && (!strcmp(type, "slip") || !strcmp(type, "noslip") ||
+                        !strcmp(type, "pressure")),
+               s->ctx, BREACH_ERR_INPUT, "%s: %s: boundaries[%zu]: type must "
+               "be slip, noslip or pressure", where, s->env->name, i);
+  double value = 0;
+  const breach_snode *vn = breach_snode_get(item, "value");
+  if (vn) BREACH_CALL(breach_snode_double(s->ctx, vn, "Pa", &value));
+  const breach_snode *pn = breach_snode_get(item, "point");
+  if (pn) {
+    BREACH_CHECK(!strcmp(type, "pressure"), s->ctx, BREACH_ERR_INPUT, "%s: %s: "
+                 "boundaries[%zu]: a point is only for type pressure", where,
+                 s->env->name, i);
+    double x[3] = {0, 0, 0};
+    size_t len = 0;
+    BREACH_CALL(breach_snode_doubles(s->ctx, pn, "m", x, 3, &len));
+    BREACH_CHECK((int)len == dim, s->ctx, BREACH_ERR_INPUT, "%s: %s: "
+                 "boundaries[%zu]: point needs %d coordinates", where,
+                 s->env->name, i, dim);
+    breach_idx n = nearest_node(m, x);
+    s->fixed[(size_t)n * (size_t)B + (size_t)dim] = 1;
+    s->fixed_value[(size_t)n * (size_t)B + (size_t)dim] = value;
+    (*pressure_points)++;
+    return BREACH_OK;
+  }
+  const char *name = breach_snode_text(breach_snode_get(item, "name"));
+  BREACH_CHECK(name, s->ctx, BREACH_ERR_INPUT, "%s: %s: boundaries[%zu] needs "
+               "a name (a boundary group of the mesh) or a point", where,
+               s->env->name, i);
+  int tag = breach_mesh_group_tag(m, name, dim - 1);
+  BREACH_CHECK(tag >= 0, s->ctx, BREACH_ERR_INPUT, "%s: %s: boundaries[%zu]: "
+               "'%s' is not a boundary group of the mesh", where, s->env->name,
+               i, name);
+  for (breach_idx f = 0; f < m->n_bfaces; f++) {
+    if (m->bface_tag[f] != tag) continue;
+    const double *nrm = m->bface_normal + (size_t)f * (size_t)dim;
+    for (int k = 0; k < dim; k++) {
+      breach_idx n = m->bface[(size_t)f * (size_t)dim + (size_t)k];
+      size_t r = (size_t)n * (size_t)B;
+      if (!strcmp(type, "pressure")) {
+        s->fixed[r + (size_t)dim] = 1;
+        s->fixed_value[r + (size_t)dim] = value;
+        (*pressure_points)++;
+      } else if (!strcmp(type, "noslip")) {
+        for (int c = 0; c < dim; c++) s->fixed[r + (size_t)c] = 1;
+      } else {
+        double *nn = s->slip_nn + (size_t)n * (size_t)(dim * dim);
+        for (int a = 0; a < dim; a++)
+          for (int b = 0; b < dim; b++) nn[a * dim + b] += nrm[a] * nrm[b];
+      }
+    }
+  }
+  return BREACH_OK;
+}
+
+int pfem2_solve_setup(struct pfem2 *s)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, B = dim + 1;
+  const size_t nd = (size_t)m->n_nodes * (size_t)B;
+  BREACH_CALL(breach_csr_create_from_graph(s->ctx, m->n_nodes, m->n2n_ptr,
+                                           m->n2n, B, &s->A));
+  BREACH_CALL(breach_csr_map_create(s->ctx, s->A, B, m->n_elems, s->nv,
+                                    m->elem, &s->map));
+  s->rhs = calloc(nd, sizeof *s->rhs);
+  s->sol = calloc(nd, sizeof *s->sol);
+  s->prev = calloc(nd, sizeof *s->prev);
+  s->fixed = calloc(nd, 1);
+  s->fixed_value = calloc(nd, sizeof *s->fixed_value);
+  s->slip_nn = calloc((size_t)m->n_nodes * (size_t)(dim * dim), sizeof *s->slip_nn);
+  s->diag_pos = calloc((size_t)m->n_nodes * (size_t)(dim * dim), sizeof *s->diag_pos);
+  s->elem_mu = calloc((size_t)m->n_elems, sizeof *s->elem_mu);
+  s->law_elems = calloc((size_t)m->n_elems, sizeof *s->law_elems);
+  s->law_rate = calloc((size_t)m->n_elems, sizeof *s->law_rate);
+  s->law_pressure = calloc((size_t)m->n_elems, sizeof *s->law_pressure);
+  s->law_mu = calloc((size_t)m->n_elems, sizeof *s->law_mu);
+  s->node_weight = calloc((size_t)m->n_nodes, sizeof *s->node_weight);
+  BREACH_CHECK(s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
+               s->slip_nn && s->diag_pos && s->elem_mu && s->law_elems &&
+               s->law_rate && s->law_pressure && s->law_mu && s->node_weight,
+               s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
+  for (breach_idx n = 0; n < m->n_nodes; n++)
+    for (int a = 0; a < dim; a++)
+      for (int b = 0; b < dim; b++)
+        s->diag_pos[(size_t)n * (size_t)(dim * dim) + (size_t)(a * dim + b)] =
+            breach_csr_find(s->A, n * B + a, n * B + b);
+  for (breach_idx e = 0; e < m->n_elems; e++)
+    for (int k = 0; k < s->nv; k++)
+      s->node_weight[elem_nodes(m, e)[k]] += m->elem_volume[e] / s->nv;
+
+  const breach_snode *bcs = breach_param_node(s->env->params, "boundaries");
+  int pressure_points = 0;
+  if (bcs) {
+    BREACH_CHECK(breach_snode_kind(bcs) == BREACH_SNODE_SEQ, s->ctx,
+                 BREACH_ERR_INPUT, "%s: %s: boundaries must be a list like "
+                 "[{name: walls, type: slip}]", breach_snode_where(bcs),
+                 s->env->name);
+    for (size_t i = 0; i < breach_snode_size(bcs); i++)
+      BREACH_CALL(read_boundary(s, breach_snode_at(bcs, i), i, &pressure_points));
+  }
+  BREACH_CHECK(pressure_points > 0, s->ctx, BREACH_ERR_INPUT, "%s: %s: no "
+               "pressure is fixed, so the pressure level is undetermined: add "
+               "{type: pressure, point: [x, y]} or a pressure boundary to "
+               "boundaries", bcs ? breach_snode_where(bcs)
+                                 : breach_snode_where(s->env->node),
+               s->env->name);
+  return breach_solver_create(s->ctx, BREACH_SOLVER_KLU, s->A, &s->solver);
+}
+
+void pfem2_solve_destroy(struct pfem2 *s)
+{
+  breach_solver_destroy(&s->solver);
+  breach_csr_map_destroy(&s->map);
+  breach_csr_destroy(&s->A);
+  free(s->rhs);
+  free(s->sol);
+  free(s->prev);
+  free(s->fixed);
+  free(s->fixed_value);
+  free(s->slip_nn);
+  free(s->diag_pos);
+  free(s->elem_mu);
+  free(s->law_elems);
+  free(s->law_rate);
+  free(s->law_pressure);
+  free(s->law_mu);
+  free(s->node_weight);
+}
+
+/* ---- nonlinear step ---- */
+
+/* Equivalent strain rate sqrt(2 D:D) and mean pressure of every element
+ * from the current iterate; then the rockfill viscosity of every element
+ * that holds rockfill, from the law in one batch. */
+static int update_viscosity(struct pfem2 *s, const double *phase)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, nv = s->nv, B = dim + 1;
+  const double *pw = s->f_water_pressure ? breach_field_data(s->f_water_pressure, 0) : NULL;
+  size_t n = 0;
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    const breach_idx *c = elem_nodes(m, e);
+    bool rock = false;
+    for (int k = 0; k < nv; k++) rock = rock || phase[c[k]] < 0;
+    s->elem_mu[e] = s->viscosity[PFEM2_ROCK];
+    if (!rock || !s->law) continue;
+    double grad[PFEM2_MAX_NV * 3], G[3][3] = {{0}};
+    pfem2_gradients(m, e, grad);
+    double p = 0, p_w = 0;
+    for (int k = 0; k < nv; k++) {
+      const double *u = s->sol + (size_t)c[k] * (size_t)B;
+      for (int i = 0; i < dim; i++)
+        for (int j = 0; j < dim; j++) G[i][j] += u[i] * grad[k * dim + j];
+      p += u[dim] / nv;
+      if (pw) p_w += pw[c[k]] / nv;
+    }
+    double dd = 0;
+    for (int i = 0; i < dim; i++)
+      for (int j = 0; j < dim; j++) {
+        double d = 0.5 * (G[i][j] + G[j][i]);
+        dd += d * d;
+      }
+    s->law_elems[n] = e;
+    s->law_rate[n] = sqrt(2.0 * dd);
+    s->law_pressure[n] = p - p_w;
+    n++;
+  }
+  if (!s->law || n == 0) return BREACH_OK;
+  const struct breach_constitutive_batch in = {
+    .n = n, .strain_rate = s->law_rate, .pressure = s->law_pressure};
+  const struct breach_constitutive_result out = {.viscosity = s->law_mu};
+  BREACH_CALL(breach_constitutive_eval(s->law, &in, &out));
+  for (size_t k = 0; k < n; k++) s->elem_mu[s->law_elems[k]] = s->law_mu[k];
+  return BREACH_OK;
+}
+
+static inline double tau_of(double dt, double mu, double rho, double h)
+{
+  return 1.0 / (1.0 / dt + 4.0 * mu / (rho * h * h));
+}
+
+/* Element matrix Ke (m x m, m = nv (dim + 1)) and vector fe. */
+static void element_system(const struct pfem2 *s, breach_idx e, double dt,
+                           const double *phase, const double *pi,
+                           const double *fext, double *Ke, double *fe)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, nv = s->nv, B = dim + 1, M = nv * B;
+  const breach_idx *c = elem_nodes(m, e);
+  double grad[PFEM2_MAX_NV * 3], Ir[PFEM2_MAX_NV], Ia[PFEM2_MAX_NV];
+  const double V = pfem2_gradients(m, e, grad);
+  const double Vr = pfem2_rock_part(m, e, phase, Ir), Va = fmax(V - Vr, 0.0);
+  for (int a = 0; a < nv; a++) Ia[a] = fmax(V / nv - Ir[a], 0.0);
+  const double rr = s->density[PFEM2_ROCK], ra = s->density[PFEM2_AIR];
+  const double mur = s->elem_mu[e], mua = s->viscosity[PFEM2_AIR];
+  const double h = m->elem_hmin[e];
+  const double tr = tau_of(dt, mur, rr, h), ta = tau_of(dt, mua, ra, h);
+  const double muV = mur * Vr + mua * Va;
+  const double cstab = tr / rr * Vr + ta / ra * Va;
+  double fbar[3] = {0, 0, 0}, pibar[3] = {0, 0, 0}, sforce[3];
+  for (int k = 0; k < nv; k++)
+    for (int d = 0; d < dim; d++) {
+      if (fext) fbar[d] += fext[(size_t)c[k] * (size_t)dim + (size_t)d] / nv;
+      pibar[d] += pi[(size_t)c[k] * (size_t)dim + (size_t)d] / nv;
+    }
+  for (int d = 0; d < dim; d++)
+    sforce[d] = (tr * Vr + ta * Va) * s->gravity[d] + tr * Vr * fbar[d] / rr +
+                cstab * pibar[d];
+  memset(Ke, 0, (size_t)(M * M) * sizeof *Ke);
+  memset(fe, 0, (size_t)M * sizeof *fe);
+  for (int a = 0; a < nv; a++) {
+    const double *ga = grad + a * dim;
+    const double mass = rr * Ir[a] + ra * Ia[a];
+    const double *ut = s->node_vel + (size_t)c[a] * (size_t)dim;
+    for (int i = 0; i < dim; i++) {
+      int r = a * B + i;
+      Ke[r * M + r] += mass / dt;
+      fe[r] += mass / dt * ut[i] + mass * s->gravity[i];
+      if (fext) fe[r] += Ir[a] * fext[(size_t)c[a] * (size_t)dim + (size_t)i];
+    }
+    double gs = 0;
+    for (int d = 0; d < dim; d++) gs += ga[d] * sforce[d];
+    fe[a * B + dim] = -gs;
+    for (int b = 0; b < nv; b++) {
+      const double *gb = grad + b * dim;
+      double gab = 0;
+      for (int d = 0; d < dim; d++) gab += ga[d] * gb[d];
+      for (int i = 0; i < dim; i++) {
+        for (int j = 0; j < dim; j++)
+          Ke[(a * B + i) * M + b * B + j] +=
+              muV * ((i == j ? gab : 0.0) + ga[j] * gb[i]);
+        Ke[(a * B + i) * M + b * B + dim] = -V / nv * ga[i];
+        Ke[(a * B + dim) * M + b * B + i] = -V / nv * gb[i];
+      }
+      Ke[(a * B + dim) * M + b * B + dim] = -cstab * gab;
+    }
+  }
+}
+
+/* External force per volume on the rockfill [N/m^3] at the nodes: seepage
+ * drag minus the water pressure gradient, when some module writes them. */
+static const double *external_force(struct pfem2 *s)
+{
+  const double *drag = s->f_drag ? breach_field_data(s->f_drag, 0) : NULL;
+  const double *gp = s->f_pw_gradient ? breach_field_data(s->f_pw_gradient, 0) : NULL;
+  if (!drag && !gp) return NULL;
+  const size_t n = (size_t)s->mesh->n_nodes * (size_t)s->dim;
+  double *f = s->elem_acc; /* free during the solve: n_elems nv (dim+2) >= n */
+  for (size_t i = 0; i < n; i++) f[i] = (drag ? drag[i] : 0.0) - (gp ? gp[i] : 0.0);
+  return f;
+}
+
+static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
+                              const double *fext)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, nv = s->nv, B = dim + 1, M = nv * B;
+  const double *pi = breach_field_data(s->f_residual, 0);
+  double Ke[(PFEM2_MAX_NV * 4) * (PFEM2_MAX_NV * 4)], fe[PFEM2_MAX_NV * 4];
+  breach_timer_start(s->t_assemble);
+  breach_csr_zero(s->A);
+  memset(s->rhs, 0, (size_t)m->n_nodes * (size_t)B * sizeof *s->rhs);
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    element_system(s, e, dt, phase, pi, fext, Ke, fe);
+    breach_csr_scatter(s->A, s->map, e, Ke);
+    const breach_idx *c = elem_nodes(m, e);
+    for (int a = 0; a < nv; a++)
+      for (int k = 0; k < B; k++) s->rhs[(size_t)c[a] * (size_t)B + (size_t)k] += fe[a * B + k];
+  }
+  (void)M;
+  for (breach_idx n = 0; n < m->n_nodes; n++) {
+    const double *nn = s->slip_nn + (size_t)n * (size_t)(dim * dim);
+    const breach_idx *pos = s->diag_pos + (size_t)n * (size_t)(dim * dim);
+    double big = 0, any = 0;
+    for (int a = 0; a < dim; a++) {
+      big = fmax(big, fabs(s->A->val[pos[a * dim + a]]));
+      any += nn[a * dim + a];
+    }
+    if (any == 0) continue;
+    for (int k = 0; k < dim * dim; k++) s->A->val[pos[k]] += SLIP_PENALTY * big * nn[k];
+  }
+  int rc = breach_csr_dirichlet(s->ctx, s->A, s->fixed, s->fixed_value, s->rhs);
+  breach_timer_stop(s->t_assemble);
+  BREACH_CALL(rc);
+  breach_timer_start(s->t_solve);
+  rc = breach_solver_factor(s->solver, s->A);
+  if (!rc) rc = breach_solver_solve(s->solver, s->rhs, s->rhs);
+  breach_timer_stop(s->t_solve);
+  return rc;
+}
+
+int pfem2_solve_step(struct pfem2 *s, double t, double dt)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, B = dim + 1;
+  const size_t nn = (size_t)m->n_nodes;
+  const double *phase = breach_field_data(s->f_rock_phase, 0);
+  double *u = breach_field_data(s->f_rock_velocity, 0);
+  double *p = breach_field_data(s->f_rock_pressure, 0);
+  for (size_t n = 0; n < nn; n++) {
+    for (int d = 0; d < dim; d++) s->sol[n * B + (size_t)d] = s->node_vel[n * (size_t)dim + (size_t)d];
+    s->sol[n * B + (size_t)dim] = p[n];
+  }
+  const double *fext = external_force(s);
+  double g = 0, hmin = INFINITY;
+  for (int d = 0; d < dim; d++) g += s->gravity[d] * s->gravity[d];
+  for (breach_idx e = 0; e < m->n_elems; e++) hmin = fmin(hmin, m->elem_hmin[e]);
+  const double u_floor = sqrt(g) * dt, p_floor = s->density[PFEM2_ROCK] * sqrt(g) * hmin;
+  bool converged = false;
+  s->change = INFINITY;
+  int it = 0;
+  while (it < s->max_iterations && !converged) {
+    it++;
+    BREACH_CALL(update_viscosity(s, phase));
+    BREACH_CALL(assemble_and_solve(s, dt, phase, fext));
+    double du = 0, dp = 0, us = u_floor, ps = p_floor;
+    for (size_t n = 0; n < nn; n++) {
+      for (int d = 0; d <= dim; d++) {
+        double x = s->rhs[n * B + (size_t)d], dx = fabs(x - s->sol[n * B + (size_t)d]);
+        if (d < dim) {
+          du = fmax(du, dx);
+          us = fmax(us, fabs(x));
+        } else {
+          dp = fmax(dp, dx);
+          ps = fmax(ps, fabs(x));
+        }
+        s->sol[n * B + (size_t)d] = x;
+      }
+    }
+    s->change = fmax(du / us, dp / ps);
+    BREACH_CHECK(isfinite(s->change), s->ctx, BREACH_ERR_NONFINITE, "%s: the "
+                 "implicit step produced a non-finite solution at t = %g s",
+                 s->env->name, t);
+    /* a law without viscosity dependence needs one solve only */
+    converged = s->change <= s->tolerance || !s->law;
+  }
+  s->iterations = it;
+  s->total_iterations += it;
+  if (!converged) {
+    s->failures++;
+    BREACH_CHECK(s->failures < s->max_failures, s->ctx, BREACH_ERR_SOLVER,
+                 "%s: nonlinear iteration did not converge at t = %g s (dt = "
+                 "%g s): relative change %.3g > tolerance %g after %d "
+                 "iterations, in %d attempts with smaller steps", s->env->name,
+                 t, dt, s->change, s->tolerance, it, s->failures);
+    breach_log(s->ctx, BREACH_LOG_DEBUG, s->env->name, "t = %g s, dt = %g s: "
+               "relative change %.3g after %d iterations; retrying smaller",
+               t, dt, s->change, it);
+    return BREACH_RETRY;
+  }
+  for (size_t n = 0; n < nn; n++) {
+    for (int d = 0; d < dim; d++) u[n * (size_t)dim + (size_t)d] = s->sol[n * B + (size_t)d];
+    p[n] = s->sol[n * B + (size_t)dim];
+  }
+  return BREACH_OK;
+}
+
+void pfem2_solve_project_residual(struct pfem2 *s)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, nv = s->nv;
+  const double *phase = breach_field_data(s->f_rock_phase, 0);
+  const double *p = breach_field_data(s->f_rock_pressure, 0);
+  const double *drag = s->f_drag ? breach_field_data(s->f_drag, 0) : NULL;
+  const double *gp = s->f_pw_gradient ? breach_field_data(s->f_pw_gradient, 0) : NULL;
+  double *pi = breach_field_data(s->f_residual, 0);
+  double *acc = s->elem_acc;
+  const int stride = nv * dim;
+#pragma omp parallel for schedule(static)
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    const breach_idx *c = elem_nodes(m, e);
+    double grad[PFEM2_MAX_NV * 3], Ir[PFEM2_MAX_NV], gradp[3] = {0, 0, 0};
+    double fbar[3] = {0, 0, 0};
+    const double V = pfem2_gradients(m, e, grad);
+    pfem2_rock_part(m, e, phase, Ir);
+    for (int k = 0; k < nv; k++)
+      for (int d = 0; d < dim; d++) {
+        size_t i = (size_t)c[k] * (size_t)dim + (size_t)d;
+        gradp[d] += p[c[k]] * grad[k * dim + d];
+        fbar[d] += ((drag ? drag[i] : 0.0) - (gp ? gp[i] : 0.0)) / nv;
+      }
+    double *a = acc + (size_t)e * (size_t)stride;
+    for (int k = 0; k < nv; k++) {
+      double Ia = fmax(V / nv - Ir[k], 0.0);
+      for (int d = 0; d < dim; d++) {
+        double rock = gradp[d] - s->density[PFEM2_ROCK] * s->gravity[d] - fbar[d];
+        double air = gradp[d] - s->density[PFEM2_AIR] * s->gravity[d];
+        a[k * dim + d] = Ir[k] * rock + Ia * air;
+      }
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (breach_idx n = 0; n < m->n_nodes; n++) {
+    double sum[3] = {0, 0, 0};
+    for (breach_idx k = m->n2e_ptr[n]; k < m->n2e_ptr[n + 1]; k++) {
+      breach_idx e = m->n2e[k];
+      const breach_idx *c = elem_nodes(m, e);
+      int loc = 0;
+      while (c[loc] != n) loc++;
+      for (int d = 0; d < dim; d++) sum[d] += acc[(size_t)e * (size_t)stride + (size_t)(loc * dim + d)];
+    }
+    for (int d = 0; d < dim; d++)
+      pi[(size_t)n * (size_t)dim + (size_t)d] = sum[d] / s->node_weight[n];
+  }
+}

@@ -1,0 +1,457 @@
+/* pfem2: the PFEM-2 structure module (rockfill and air on the fixed mesh).
+ *
+ * Each step: convect the particles through the last mesh velocity, refill
+ * elements the flow emptied, project particle velocity and phase to the
+ * nodes, solve the implicit velocity-pressure step with the rockfill's
+ * apparent viscosity iterated to convergence, update the particle
+ * velocities (FLIP with a PIC share), refill sparse elements and project
+ * the momentum residual for the next step's stabilisation.  The method,
+ * its parameters and what differs from the reference: docs/theory-pfem2.md.
+ */
+#include "pfem2.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const struct breach_param pfem2_params[] = {
+  {"constitutive", BREACH_PARAM_PLUGIN, NULL, "", 0, 0, 0, "constitutive", 0,
+   "apparent viscosity of the rockfill (e.g. visco-rigid); none: a Newtonian "
+   "rockfill of viscosity rockfill_viscosity"},
+  {"rockfill_density", BREACH_PARAM_DOUBLE, "kg/m^3", "1490", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "rockfill bulk density (thesis table 4.2: dry rockfill 1490)"},
+  {"rockfill_viscosity", BREACH_PARAM_DOUBLE, "Pa s", "0.01", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "rockfill viscosity when no constitutive law is given (table 4.2)"},
+  {"air_density", BREACH_PARAM_DOUBLE, "kg/m^3", "1", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "density of the air phase (table 4.2)"},
+  {"air_viscosity", BREACH_PARAM_DOUBLE, "Pa s", "1e-4", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "viscosity of the air phase (table 4.2)"},
+  {"gravity", BREACH_PARAM_VECTOR, "m/s^2", "[0, -9.81]", 0, 0, 0, NULL, 0,
+   "gravitational acceleration, dim components (3D scenes give 3)"},
+  {"rockfill", BREACH_PARAM_TREE, NULL, "{}", 0, 0, 0, NULL, 0,
+   "where the rockfill is at the start: {regions: [names], boxes: [{min, "
+   "max}], polygons: [[[x, y], ...]]}; everything else is air"},
+  {"boundaries", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
+   "wall and pressure conditions: [{name: walls, type: slip|noslip}, {type: "
+   "pressure, point: [x, y], value: 0}]; at least one pressure"},
+  {"dt_max", BREACH_PARAM_DOUBLE, "s", "0.01", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "largest step (the reference's fixed step)"},
+  {"courant", BREACH_PARAM_DOUBLE, "1", "0.5", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "particle Courant number dt |u| / h of the stable step: particles move at "
+   "most half an element per step"},
+  {"tolerance", BREACH_PARAM_DOUBLE, "1", "1e-3", 0, 1,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "relative change of velocity and pressure ending the nonlinear iteration "
+   "(the reference's Picard tolerance)"},
+  {"max_iterations", BREACH_PARAM_INT, NULL, "20", 1, 1000, 0, NULL, 0,
+   "nonlinear iterations per step before the step is retried smaller"},
+  {"max_failures", BREACH_PARAM_INT, NULL, "4", 1, 100, 0, NULL, 0,
+   "consecutive unconverged attempts of one step before the run stops"},
+  {"pic", BREACH_PARAM_DOUBLE, "1", "0.05", 0, 1, 0, NULL, 0,
+   "share of the PIC update in the particle velocity (0: pure FLIP as the "
+   "reference); a little damps particle noise FLIP never dissipates"},
+  {"reseed", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
+   "refill elements the flow leaves with too few particles"},
+  {"failure_threshold", BREACH_PARAM_DOUBLE, "m", "0.03504", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "displacement of a rockfill particle counted as failure (D50 of the "
+   "thesis' rockfill)"},
+  {"toe", BREACH_PARAM_VECTOR, "m", "[]", 0, 0, 0, NULL, 0,
+   "downstream toe point of the failure advance B (none: B is not measured)"},
+  BREACH_PARAM_END,
+};
+
+static int read_names(struct pfem2 *s, const breach_snode *n)
+{
+  BREACH_CHECK(breach_snode_kind(n) == BREACH_SNODE_SEQ, s->ctx,
+               BREACH_ERR_INPUT, "%s: %s: rockfill.regions must be a list of "
+               "region names", breach_snode_where(n), s->env->name);
+  s->n_rock_regions = breach_snode_size(n);
+  s->rock_tags = calloc(s->n_rock_regions + 1, sizeof *s->rock_tags);
+  BREACH_CHECK(s->rock_tags, s->ctx, BREACH_ERR_NOMEM,
+               "%s: out of memory", s->env->name);
+  for (size_t i = 0; i < s->n_rock_regions; i++) {
+    const breach_snode *r = breach_snode_at(n, i);
+    const char *name = breach_snode_text(r);
+    BREACH_CHECK(name, s->ctx, BREACH_ERR_INPUT, "%s: %s: rockfill.regions: "
+                 "a region name is a text", breach_snode_where(r), s->env->name);
+    s->rock_tags[i] = breach_mesh_group_tag(s->mesh, name, s->dim);
+    BREACH_CHECK(s->rock_tags[i] >= 0, s->ctx, BREACH_ERR_INPUT, "%s: %s: "
+                 "rockfill.regions: '%s' is not a region of the mesh",
+                 breach_snode_where(r), s->env->name, name);
+  }
+  return BREACH_OK;
+}
+
+static int read_rockfill(struct pfem2 *s)
+{
+  const breach_snode *n = breach_param_node(s->env->params, "rockfill");
+  if (!n) return BREACH_OK;
+  BREACH_CHECK(breach_snode_kind(n) == BREACH_SNODE_MAP, s->ctx,
+               BREACH_ERR_INPUT, "%s: %s: rockfill must be a map {regions, "
+               "boxes, polygons}", breach_snode_where(n), s->env->name);
+  for (size_t k = 0; k < breach_snode_size(n); k++) {
+    const char *key = breach_snode_key(n, k);
+    BREACH_CHECK(!strcmp(key, "regions") || !strcmp(key, "boxes") ||
+                 !strcmp(key, "polygons"), s->ctx, BREACH_ERR_INPUT,
+                 "%s: %s: rockfill: unknown key '%s' (expected regions, "
+                 "boxes or polygons)", breach_snode_where(breach_snode_at(n, k)),
+                 s->env->name, key);
+  }
+  const breach_snode *regions = breach_snode_get(n, "regions");
+  if (regions) BREACH_CALL(read_names(s, regions));
+  const breach_snode *boxes = breach_snode_get(n, "boxes");
+  const breach_snode *polys = breach_snode_get(n, "polygons");
+  size_t nb = boxes ? breach_snode_size(boxes) : 0;
+  size_t np = polys ? breach_snode_size(polys) : 0;
+  s->shapes = calloc(nb + np + 1, sizeof *s->shapes);
+  BREACH_CHECK(s->shapes, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+               s->env->name);
+  for (size_t i = 0; i < nb; i++) {
+    const breach_snode *b = breach_snode_at(boxes, i);
+    struct pfem2_shape *sh = &s->shapes[s->n_shapes++];
+    sh->kind = PFEM2_SHAPE_BOX;
+    const breach_snode *lo = breach_snode_get(b, "min"), *hi = breach_snode_get(b, "max");
+    BREACH_CHECK(lo && hi, s->ctx, BREACH_ERR_INPUT, "%s: %s: rockfill.boxes"
+                 "[%zu] needs min and max", breach_snode_where(b), s->env->name, i);
+    size_t l1 = 0, l2 = 0;
+    BREACH_CALL(breach_snode_doubles(s->ctx, lo, "m", sh->lo, 3, &l1));
+    BREACH_CALL(breach_snode_doubles(s->ctx, hi, "m", sh->hi, 3, &l2));
+    BREACH_CHECK((int)l1 == s->dim && (int)l2 == s->dim, s->ctx,
+                 BREACH_ERR_INPUT, "%s: %s: rockfill.boxes[%zu]: min and max "
+                 "need %d coordinates", breach_snode_where(b), s->env->name, i,
+                 s->dim);
+  }
+  for (size_t i = 0; i < np; i++) {
+    const breach_snode *p = breach_snode_at(polys, i);
+    BREACH_CHECK(s->dim == 2 && breach_snode_kind(p) == BREACH_SNODE_SEQ &&
+                 breach_snode_size(p) >= 3, s->ctx, BREACH_ERR_INPUT, "%s: %s: "
+                 "rockfill.polygons[%zu] must be a list of at least 3 points "
+                 "[x, y] (2D only)", breach_snode_where(p), s->env->name, i);
+    struct pfem2_shape *sh = &s->shapes[s->n_shapes++];
+    sh->kind = PFEM2_SHAPE_POLYGON;
+    sh->n_poly = breach_snode_size(p);
+    sh->poly = calloc(2 * sh->n_poly, sizeof *sh->poly);
+    BREACH_CHECK(sh->poly, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+                 s->env->name);
+    for (size_t k = 0; k < sh->n_poly; k++) {
+      size_t len = 0;
+      BREACH_CALL(breach_snode_doubles(s->ctx, breach_snode_at(p, k), "m",
+                                       sh->poly + 2 * k, 2, &len));
+      BREACH_CHECK(len == 2, s->ctx, BREACH_ERR_INPUT, "%s: %s: a polygon "
+                   "point is [x, y]", breach_snode_where(breach_snode_at(p, k)),
+                   s->env->name);
+    }
+  }
+  return BREACH_OK;
+}
+
+static int declare(const struct breach_env *env, const char *name,
+                   enum breach_loc loc, int ncomp, const char *unit,
+                   const char *doc)
+{
+  const struct breach_field_spec spec = {
+    .name = name, .loc = loc, .ncomp = ncomp, .history = 0,
+    .access = BREACH_FIELD_WRITE | BREACH_FIELD_STATE, .unit = unit, .doc = doc};
+  return breach_fields_declare(env->fields, &spec, env->name);
+}
+
+static int pfem2_create(void *state, const struct breach_env *env)
+{
+  struct pfem2 *s = state;
+  s->env = env;
+  s->ctx = env->ctx;
+  s->mesh = env->mesh;
+  s->dim = env->mesh->dim;
+  s->nv = s->dim + 1;
+  const breach_params *p = env->params;
+  s->law = breach_param_instance(p, "constitutive");
+  s->density[PFEM2_ROCK] = breach_param_double(p, "rockfill_density");
+  s->density[PFEM2_AIR] = breach_param_double(p, "air_density");
+  s->viscosity[PFEM2_ROCK] = breach_param_double(p, "rockfill_viscosity");
+  s->viscosity[PFEM2_AIR] = breach_param_double(p, "air_viscosity");
+  s->dt_max = breach_param_double(p, "dt_max");
+  s->courant = breach_param_double(p, "courant");
+  s->tolerance = breach_param_double(p, "tolerance");
+  s->max_iterations = (int)breach_param_int(p, "max_iterations");
+  s->max_failures = (int)breach_param_int(p, "max_failures");
+  s->pic = breach_param_double(p, "pic");
+  s->reseed = breach_param_bool(p, "reseed");
+  s->threshold = breach_param_double(p, "failure_threshold");
+  size_t len = 0;
+  const double *g = breach_param_vector(p, "gravity", &len);
+  BREACH_CHECK((int)len == s->dim, s->ctx, BREACH_ERR_INPUT, "%s: %s: gravity "
+               "needs %d components for this %dD mesh, got %zu",
+               breach_snode_where(breach_param_node(p, "gravity")), env->name,
+               s->dim, s->dim, len);
+  memcpy(s->gravity, g, len * sizeof *g);
+  const double *toe = breach_param_vector(p, "toe", &len);
+  BREACH_CHECK(len == 0 || (int)len == s->dim, s->ctx, BREACH_ERR_INPUT, "%s: "
+               "%s: toe needs %d coordinates, got %zu",
+               breach_snode_where(breach_param_node(p, "toe")), env->name,
+               s->dim, len);
+  s->has_toe = len > 0;
+  if (len) memcpy(s->toe, toe, len * sizeof *toe);
+  BREACH_CALL(read_rockfill(s));
+
+  BREACH_CALL(declare(env, "particle_position", BREACH_LOC_PARTICLE, -1, "m",
+                      "particle position"));
+  BREACH_CALL(declare(env, "particle_velocity", BREACH_LOC_PARTICLE, -1, "m/s",
+                      "particle velocity"));
+  BREACH_CALL(declare(env, "particle_phase", BREACH_LOC_PARTICLE, 1, "1",
+                      "particle material: -1 rockfill, +1 air"));
+  BREACH_CALL(declare(env, "particle_displacement", BREACH_LOC_PARTICLE, -1,
+                      "m", "particle displacement since it was seeded"));
+  BREACH_CALL(declare(env, "particle_element", BREACH_LOC_PARTICLE, 1, "1",
+                      "element holding the particle"));
+  BREACH_CALL(declare(env, "rock_velocity", BREACH_LOC_NODE, -1, "m/s",
+                      "rockfill (structure) velocity u_s"));
+  BREACH_CALL(declare(env, "rock_pressure", BREACH_LOC_NODE, 1, "Pa",
+                      "total pressure of the rockfill and air mixture"));
+  BREACH_CALL(declare(env, "rock_phase", BREACH_LOC_NODE, 1, "1",
+                      "pseudo level set: < 0 rockfill, > 0 air"));
+  return declare(env, "rock_momentum_residual", BREACH_LOC_NODE, -1, "Pa/m",
+                 "projected static momentum residual grad p - f (pressure "
+                 "stabilisation)");
+}
+
+static int pfem2_init(void *state, double t0)
+{
+  struct pfem2 *s = state;
+  const struct breach_mesh *m = s->mesh;
+  breach_fields *f = s->env->fields;
+  const int dim = s->dim;
+  (void)t0;
+  s->f_x = breach_fields_find(f, "particle_position");
+  s->f_v = breach_fields_find(f, "particle_velocity");
+  s->f_phase = breach_fields_find(f, "particle_phase");
+  s->f_disp = breach_fields_find(f, "particle_displacement");
+  s->f_elem = breach_fields_find(f, "particle_element");
+  s->f_rock_velocity = breach_fields_find(f, "rock_velocity");
+  s->f_rock_pressure = breach_fields_find(f, "rock_pressure");
+  s->f_rock_phase = breach_fields_find(f, "rock_phase");
+  s->f_residual = breach_fields_find(f, "rock_momentum_residual");
+  s->f_water_pressure = breach_fields_find(f, "water_pressure");
+  s->f_pw_gradient = breach_fields_find(f, "water_pressure_gradient");
+  s->f_drag = breach_fields_find(f, "seepage_drag");
+
+  BREACH_CALL(pfem2_particles_setup(s));
+  BREACH_CALL(pfem2_particles_seed(s));
+  double *phase = breach_field_data(s->f_rock_phase, 0);
+  pfem2_particles_project(s, s->node_vel, phase);
+  memcpy(breach_field_data(s->f_rock_velocity, 0), s->node_vel,
+         (size_t)m->n_nodes * (size_t)dim * sizeof *s->node_vel);
+  s->rock_volume0 = s->rock_volume = pfem2_rock_volume(s, phase);
+  BREACH_CALL(pfem2_solve_setup(s));
+
+  char name[256];
+  snprintf(name, sizeof name, "%s", s->env->name);
+  BREACH_CALL(breach_series_open(s->env->output, name, "t,dt,iterations,change,"
+                                 "particles,rock_volume,max_rock_speed,"
+                                 "solved_share,advance", &s->series));
+  const char *phases[] = {"convect", "project", "assemble", "solve", "update"};
+  breach_timer **timers[] = {&s->t_convect, &s->t_project, &s->t_assemble,
+                             &s->t_solve, &s->t_update};
+  for (int k = 0; k < 5; k++) {
+    snprintf(name, sizeof name, "%s/%s", s->env->name, phases[k]);
+    *timers[k] = breach_timer_get(s->ctx, name);
+  }
+  return BREACH_OK;
+}
+
+static int pfem2_stable_dt(void *state, double t, double *dt)
+{
+  const struct pfem2 *s = state;
+  const struct breach_mesh *m = s->mesh;
+  const double *u = breach_field_data(s->f_rock_velocity, 0);
+  double best = s->dt_max;
+  (void)t;
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    double vmax = 0;
+    for (int k = 0; k < s->nv; k++) {
+      const double *v = u + (size_t)m->elem[(size_t)e * (size_t)s->nv + (size_t)k] * (size_t)s->dim;
+      double sp = 0;
+      for (int d = 0; d < s->dim; d++) sp += v[d] * v[d];
+      vmax = fmax(vmax, sqrt(sp));
+    }
+    if (vmax > 0) best = fmin(best, s->courant * m->elem_hmin[e] / vmax);
+  }
+  *dt = best;
+  return BREACH_OK;
+}
+
+static int pfem2_advance(void *state, double t, double dt)
+{
+  struct pfem2 *s = state;
+  const struct breach_mesh *m = s->mesh;
+  const size_t nu = (size_t)m->n_nodes * (size_t)s->dim;
+  double *u = breach_field_data(s->f_rock_velocity, 0);
+  double *phase = breach_field_data(s->f_rock_phase, 0);
+  pfem2_particles_view(s);
+  s->last_dt = dt;
+
+  breach_timer_start(s->t_convect);
+  pfem2_particles_convect(s, u, phase, dt);
+  int rc = pfem2_particles_rebuild(s, s->sparse_particles, s->sparse_particles + 1,
+                                   u, phase, dt);
+  breach_timer_stop(s->t_convect);
+  BREACH_CALL(rc);
+  if (!s->reseed) BREACH_CALL(pfem2_particles_check_empty(s, phase, t + dt));
+
+  breach_timer_start(s->t_project);
+  memcpy(s->node_vel, u, nu * sizeof *u);
+  pfem2_particles_project(s, s->node_vel, phase);
+  breach_timer_stop(s->t_project);
+
+  rc = pfem2_solve_step(s, t, dt);
+  if (rc) return rc;
+
+  breach_timer_start(s->t_update);
+  pfem2_particles_update(s, u, s->node_vel, phase);
+  rc = pfem2_particles_rebuild(s, s->min_particles, s->refill_particles, u,
+                               phase, 0.0);
+  if (!rc) pfem2_solve_project_residual(s);
+  s->rock_volume = pfem2_rock_volume(s, phase);
+  breach_timer_stop(s->t_update);
+  return rc;
+}
+
+/* Failure advance B [m]: horizontal distance from the toe to the highest
+ * rockfill particle displaced more than the threshold; 0 when none moved
+ * or no toe was given. */
+static double failure_advance(const struct pfem2 *s)
+{
+  if (!s->has_toe) return 0.0;
+  const int dim = s->dim;
+  double up[3] = {0, 0, 0}, g = 0;
+  for (int d = 0; d < dim; d++) g += s->gravity[d] * s->gravity[d];
+  g = sqrt(g);
+  if (!(g > 0)) return 0.0;
+  for (int d = 0; d < dim; d++) up[d] = -s->gravity[d] / g;
+  double best_h = -INFINITY, advance = 0;
+  for (breach_idx i = 0; i < s->p.n; i++) {
+    if (s->p.phase[i] >= 0) continue;
+    const double *x = s->p.x + (size_t)i * (size_t)dim;
+    const double *u = s->p.disp + (size_t)i * (size_t)dim;
+    double dd = 0, h = 0, r[3];
+    for (int d = 0; d < dim; d++) {
+      dd += u[d] * u[d];
+      r[d] = x[d] - s->toe[d];
+      h += r[d] * up[d];
+    }
+    if (dd <= s->threshold * s->threshold || h <= best_h) continue;
+    best_h = h;
+    double horiz = 0;
+    for (int d = 0; d < dim; d++) {
+      double q = r[d] - h * up[d];
+      horiz += q * q;
+    }
+    advance = sqrt(horiz);
+  }
+  return advance;
+}
+
+static int pfem2_accept(void *state, double t)
+{
+  struct pfem2 *s = state;
+  pfem2_particles_view(s);
+  s->failures = 0;
+  s->steps++;
+  double vmax = 0;
+  for (breach_idx i = 0; i < s->p.n; i++) {
+    if (s->p.phase[i] >= 0) continue;
+    double sp = 0;
+    for (int d = 0; d < s->dim; d++) {
+      double v = s->p.v[(size_t)i * (size_t)s->dim + (size_t)d];
+      sp += v * v;
+    }
+    vmax = fmax(vmax, sqrt(sp));
+  }
+  static const double solved_share = 1.0; /* every element is solved */
+  const double row[] = {t, s->last_dt, (double)s->iterations, s->change,
+                        (double)s->p.n, s->rock_volume, vmax, solved_share,
+                        failure_advance(s)};
+  return breach_series_row(s->series, row);
+}
+
+static int pfem2_save(void *state, breach_checkpoint *cp)
+{
+  const struct pfem2 *s = state;
+  const double v[2] = {s->rock_volume0, s->rock_volume};
+  const long c[4] = {s->steps, s->total_iterations, s->reseeded, s->removed};
+  BREACH_CALL(breach_checkpoint_put(cp, "volume", v, sizeof v));
+  return breach_checkpoint_put(cp, "counters", c, sizeof c);
+}
+
+static int pfem2_load(void *state, breach_checkpoint *cp)
+{
+  struct pfem2 *s = state;
+  double v[2];
+  long c[4];
+  size_t bytes = sizeof v;
+  BREACH_CALL(breach_checkpoint_get(cp, "volume", v, &bytes));
+  bytes = sizeof c;
+  BREACH_CALL(breach_checkpoint_get(cp, "counters", c, &bytes));
+  s->rock_volume0 = v[0];
+  s->rock_volume = v[1];
+  s->steps = c[0];
+  s->total_iterations = c[1];
+  s->reseeded = c[2];
+  s->removed = c[3];
+  return BREACH_OK;
+}
+
+static void pfem2_report(void *state)
+{
+  const struct pfem2 *s = state;
+  breach_log(s->ctx, BREACH_LOG_INFO, s->env->name, "%ld steps, %.2f "
+             "nonlinear iterations per step, %ld particles, %ld reseeded, %ld "
+             "removed, rockfill volume %.6g (%+.3f %% of the initial), "
+             "elements solved 100 %%", s->steps,
+             s->steps ? (double)s->total_iterations / (double)s->steps : 0.0,
+             (long)breach_fields_particle_count(s->env->fields), s->reseeded,
+             s->removed, s->rock_volume,
+             s->rock_volume0 > 0 ? 100.0 * (s->rock_volume / s->rock_volume0 - 1.0) : 0.0);
+}
+
+static void pfem2_destroy(void *state)
+{
+  struct pfem2 *s = state;
+  pfem2_solve_destroy(s);
+  for (size_t i = 0; i < s->n_shapes; i++) free(s->shapes[i].poly);
+  free(s->shapes);
+  free(s->rock_tags);
+  pfem2_particles_destroy(s);
+}
+
+static const struct breach_module_methods pfem2_methods = {
+  .version = BREACH_MODULE_VERSION,
+  .state_size = sizeof(struct pfem2),
+  .create = pfem2_create,
+  .init = pfem2_init,
+  .stable_dt = pfem2_stable_dt,
+  .advance = pfem2_advance,
+  .accept = pfem2_accept,
+  .save = pfem2_save,
+  .load = pfem2_load,
+  .report = pfem2_report,
+  .destroy = pfem2_destroy,
+};
+
+static const struct breach_plugin pfem2_plugin = {
+  .abi = BREACH_ABI,
+  .version = 1u << 16,
+  .name = "pfem2",
+  .kind = BREACH_KIND_MODULE,
+  .summary = "rockfill and air on the fixed mesh with Lagrangian particles "
+             "(PFEM-2), visco-rigid through a constitutive law",
+  .params = pfem2_params,
+  .methods = &pfem2_methods,
+};
+
+BREACH_PLUGIN_DEFINE(pfem2_plugin)

@@ -1,0 +1,197 @@
+/* pfem2: rockfill as a visco-rigid granular continuum carried by Lagrangian
+ * particles over a fixed simplex mesh (PFEM-2).  Private to the plugin.
+ *
+ * pfem2-particles.c: seeding, convection, sorting and reseeding, projection
+ * to nodes and the particle update; pfem2-solve.c: cut-element geometry,
+ * assembly and the nonlinear implicit step; pfem2.c: the module glue.
+ * One implementation serves 2D and 3D (dim = mesh->dim).
+ *
+ * Phases: index 0 is rockfill, 1 is air.  A particle's phase is -1
+ * (rockfill) or +1 (air); the nodal projection is the pseudo level set
+ * `rock_phase`, negative in rockfill. */
+#ifndef BREACH_PFEM2_H
+#define BREACH_PFEM2_H
+
+#include <breach/plugin.h>
+
+#define PFEM2_ROCK 0
+#define PFEM2_AIR 1
+#define PFEM2_MAX_NV 4            /* nodes of a tetrahedron */
+/* Doubles of projection moments per element node: weight, first and second
+ * moments of the offset, and for each of the 1 + dim projected values its
+ * weighted value and first moment. */
+#define PFEM2_MOMENTS(dim) (1 + (dim) + (dim) * (dim) + (1 + (dim)) * (1 + (dim)))
+
+/* Particles: borrowed views of the particle fields (refetched after every
+ * resize, since the kernel may move them). */
+struct pfem2_particles {
+  breach_idx n;
+  double *x;                /* [m] n * dim */
+  double *v;                /* [m/s] n * dim */
+  double *phase;            /* [1] -1 rockfill, +1 air */
+  double *disp;             /* [m] n * dim, displacement since seeding */
+  double *elem;             /* element index, stored as a double */
+};
+
+/* What a rockfill region is in the scene. */
+struct pfem2_shape {
+  int kind;                 /* PFEM2_SHAPE_BOX or PFEM2_SHAPE_POLYGON */
+  double lo[3], hi[3];      /* box corners */
+  double *poly;             /* polygon vertices, 2 per point */
+  size_t n_poly;
+};
+#define PFEM2_SHAPE_BOX 1
+#define PFEM2_SHAPE_POLYGON 2
+
+/* Boundary kinds of the `boundaries` parameter. */
+enum pfem2_bc { PFEM2_BC_NONE = 0, PFEM2_BC_SLIP = 1, PFEM2_BC_NOSLIP = 2 };
+
+struct pfem2 {
+  const struct breach_env *env;
+  breach_ctx *ctx;
+  const struct breach_mesh *mesh;
+  int dim, nv;
+
+  /* parameters */
+  double density[2];        /* [kg/m^3] rockfill, air */
+  double viscosity[2];      /* [Pa s] rockfill (yielded), air */
+  const struct breach_instance *law; /* rockfill apparent viscosity, or NULL */
+  double gravity[3];        /* [m/s^2] */
+  double dt_max;            /* [s] */
+  double courant;           /* [1] particle Courant number for stable_dt */
+  double tolerance;         /* [1] relative change ending the iteration */
+  int max_iterations;
+  int max_failures;         /* consecutive rejected steps before giving up */
+  double pic;               /* [1] PIC share of the particle update */
+  bool reseed;
+  double threshold;         /* [m] displacement counted as failure */
+  double toe[3];            /* [m] toe point of the failure advance */
+  bool has_toe;
+  int *rock_tags;           /* region tags filled with rockfill */
+  size_t n_rock_regions;
+  struct pfem2_shape *shapes;
+  size_t n_shapes;
+
+  /* fields */
+  breach_field *f_x, *f_v, *f_phase, *f_disp, *f_elem;
+  breach_field *f_rock_velocity, *f_rock_phase, *f_rock_pressure;
+  breach_field *f_residual;   /* projected static momentum residual */
+  breach_field *f_water_pressure, *f_pw_gradient, *f_drag; /* optional */
+  struct pfem2_particles p;
+
+  /* particle work, sized for the largest particle count */
+  breach_idx cap;           /* particle capacity */
+  breach_idx *elem_ptr;     /* n_elems + 1: particles of e after sorting */
+  breach_idx *elem_count;   /* n_elems: particles per element, then a cursor */
+  double *scratch;          /* cap * (3 dim + 2) */
+  double *elem_acc;         /* n_elems * nv * PFEM2_MOMENTS(dim): projection
+                               moments (also scratch of the solve) */
+  double *node_h;           /* [m] n_nodes: length scale of the node's patch */
+  double substep;           /* [1] element fraction per convection sub-step */
+  double *node_vel;         /* n_nodes * dim: projected particle velocity */
+  double *lattice;          /* n_lattice * nv barycentric seed points */
+  int n_lattice;
+  int min_particles, refill_particles, max_particles, sparse_particles;
+
+  /* implicit step */
+  struct breach_csr *A;
+  struct breach_csr_map *map;
+  breach_solver *solver;
+  double *rhs, *sol, *prev; /* n_nodes * (dim + 1) */
+  unsigned char *fixed;     /* per dof: Dirichlet */
+  double *fixed_value;
+  double *slip_nn;          /* n_nodes * dim * dim: sum of n n^T of slip faces */
+  breach_idx *diag_pos;     /* n_nodes * dim * dim: positions in A->val */
+  double *elem_mu;          /* n_elems: rockfill apparent viscosity [Pa s] */
+  double *elem_rate, *elem_pressure; /* n_elems: law inputs */
+  breach_idx *law_elems;    /* elements holding rockfill, for the batch */
+  double *law_rate, *law_pressure, *law_mu;
+  double *node_weight;      /* n_nodes: lumped volume */
+
+  /* counters and diagnostics */
+  int iterations;           /* of the last step */
+  double last_dt;           /* [s] of the last step */
+  double change;            /* relative change at the last iteration */
+  int failures;             /* consecutive rejected steps */
+  long steps, total_iterations, reseeded, removed;
+  double rock_volume0;      /* [m^dim] at the start */
+  double rock_volume;       /* [m^dim] at the last projection */
+  breach_series *series;
+  breach_timer *t_convect, *t_project, *t_assemble, *t_solve, *t_update;
+};
+
+/* ---- pfem2-particles.c ---- */
+
+/* Inverse Jacobian of element e: grad[k * dim + d] = dN_k/dx_d; returns the
+ * volume [m^dim]. */
+double pfem2_gradients(const struct breach_mesh *m, breach_idx e, double *grad);
+/* Barycentric coordinates of x in element e (any x: may be negative). */
+void pfem2_bary(const struct breach_mesh *m, breach_idx e, const double *x,
+                double *l);
+
+/* Fetch the particle field views after a resize. */
+void pfem2_particles_view(struct pfem2 *s);
+/* The barycentric seed lattice of one simplex: level L (dim + 1 indices
+ * summing to L), lambda_k = (i_k + 1/nv) / (L + 1).  Returns the count. */
+int pfem2_lattice_build(int dim, int level, double *bary);
+/* Work arrays of the particle stage (lattice, sorting, projection). */
+int pfem2_particles_setup(struct pfem2 *s);
+void pfem2_particles_destroy(struct pfem2 *s);
+/* Seed every element with the lattice, phase from the scene's regions and
+ * shapes, velocity 0. */
+int pfem2_particles_seed(struct pfem2 *s);
+/* Whether x lies in the scene's rockfill (regions by element, or shapes). */
+bool pfem2_in_rock(const struct pfem2 *s, breach_idx elem, const double *x);
+/* Move every particle along the streamlines of the nodal velocity u over dt
+ * with midpoint (RK2) sub-steps crossing s->substep of an element; rockfill
+ * particles in cut elements interpolate from rockfill nodes only.
+ * Particles leaving the mesh get element -1. */
+void pfem2_particles_convect(struct pfem2 *s, const double *u,
+                             const double *phase, double dt);
+/* Velocity at x in element e (barycentric l) from nodal u; rockfill
+ * (rock = true) uses the rockfill nodes only when some node is rockfill. */
+void pfem2_interpolate(const struct pfem2 *s, breach_idx e, const double *l,
+                       const double *u, const double *phase, bool rock,
+                       double *out);
+/* Sort particles by element, drop those outside the mesh and the surplus
+ * of crowded elements, and refill elements holding fewer than `below`
+ * particles up to `fill` with values interpolated from the nodal fields u
+ * and phase (traced back over dt along u when back > 0).  Fills elem_ptr. */
+int pfem2_particles_rebuild(struct pfem2 *s, int below, int fill,
+                            const double *u, const double *phase, double back);
+/* Fatal error naming the element when one of rockfill (all nodes with
+ * phase < 0) holds no particle. */
+int pfem2_particles_check_empty(struct pfem2 *s, const double *phase, double t);
+/* Projection of particle velocity and phase to the nodes: at each node the
+ * linear function fitted by least squares to the particles of the node's
+ * elements, weighted by the node's shape function (exact for linear
+ * fields); the weighted mean where the particles cannot determine a
+ * gradient.  The phase is clipped to [-1, 1].  Nodes without weight become
+ * air and keep their velocity. */
+void pfem2_particles_project(struct pfem2 *s, double *node_vel,
+                             double *node_phase);
+/* FLIP update with the nodal increment u_new - u_old, blended with PIC
+ * (v = u_new interpolated) by s->pic. */
+void pfem2_particles_update(struct pfem2 *s, const double *u_new,
+                            const double *u_old, const double *phase);
+
+/* ---- pfem2-solve.c ---- */
+
+/* Rockfill part of element e with nodal phase: volume and integrals of the
+ * shape functions over it (exact for the P1 zero level).  Returns the
+ * rockfill volume [m^dim]; I[a] = int_rock N_a. */
+double pfem2_rock_part(const struct breach_mesh *m, breach_idx e,
+                       const double *phase, double *I);
+/* Total rockfill volume from the nodal phase. */
+double pfem2_rock_volume(const struct pfem2 *s, const double *phase);
+/* Pattern, scatter map, symbolic factorisation, boundary conditions. */
+int pfem2_solve_setup(struct pfem2 *s);
+void pfem2_solve_destroy(struct pfem2 *s);
+/* The implicit step from the projected velocity node_vel and the phase;
+ * writes rock_velocity and rock_pressure.  BREACH_RETRY when the
+ * nonlinear iteration does not converge. */
+int pfem2_solve_step(struct pfem2 *s, double t, double dt);
+/* Projected static momentum residual grad p - f for the next step. */
+void pfem2_solve_project_residual(struct pfem2 *s);
+
+#endif
