@@ -40,3 +40,10 @@ test('unit/install', find_program('cli/install.sh'),
   suite : 'unit',
   depends : [breach_exe] + breach_plugin_targets,
   timeout : 300)
+
+test('unit/paraview', find_program('cli/paraview.sh'),
+  args : [breach_exe],
+  env : test_env,
+  suite : 'unit',
+  depends : breach_plugin_targets,
+  timeout : 300)
