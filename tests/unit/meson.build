@@ -42,6 +42,7 @@ unit_tests += {
 # the plugin path)
 unit_tests += {
   'constitutive-eval' : files('constitutive-eval.c'),
+  'constitutive-conformance' : files('constitutive-conformance.c'),
 }
 
 # structure: pfem2 (the particle stage is compiled into the test)
