@@ -28,6 +28,14 @@ test('unit/cli', find_program('cli/cli.sh'),
   depends : breach_plugin_targets,
   timeout : 300)
 
+# breach plot and breach report on the demo run, and their bad inputs.
+test('unit/plot-cli', find_program('cli/plot.sh'),
+  args : [breach_exe],
+  env : test_env,
+  suite : 'unit',
+  depends : breach_plugin_targets,
+  timeout : 120)
+
 test('unit/scene-reference', find_program('cli/scene-reference.sh'),
   args : [breach_exe],
   env : test_env,

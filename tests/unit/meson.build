@@ -51,6 +51,11 @@ unit_tests += {
                             '../../plugins/structure/pfem2-particles.c'),
 }
 
+# plots and reports
+unit_tests += {
+  'plot' : files('plot.c'),
+}
+
 # Every resistance law on the plugin path through the same checks,
 # including the out-of-tree example, built here against this tree's headers
 # exactly as its own meson.build builds it against an installed breach.

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# breach plot and breach report end to end on the demo run: images,
+# numbered sequences, probe charts with reference data, the HTML report;
+# every bad input gets one error line and exit status 1.
+# Usage: plot.sh BREACH_BINARY
+set -u
+breach=$(readlink -f "$1")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+}
+
+# expect_error NAME REGEX ARGS...: exit 1, stderr one line matching REGEX
+expect_error() {
+  local name=$1 regex=$2
+  shift 2
+  "$breach" -l warn "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  local lines
+  lines=$(wc -l <"$tmp/err")
+  if [ "$rc" -ne 1 ]; then
+    fail "$name: exit status $rc, expected 1"
+  elif [ "$lines" -ne 1 ]; then
+    fail "$name: $lines lines on stderr, expected 1:"
+    cat "$tmp/err"
+  elif ! grep -Eq "$regex" "$tmp/err"; then
+    fail "$name: '$(cat "$tmp/err")' does not match /$regex/"
+  else
+    echo "ok: $name: $(cat "$tmp/err")"
+  fi
+}
+
+# is_png FILE: the PNG signature
+is_png() {
+  [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]
+}
+
+cd "$tmp" || exit 1
+"$breach" -l warn run -p none "${BREACH_SOURCE_ROOT:?}/examples/demo/scene.yaml" -o demo ||
+  fail "demo run failed"
+[ -s demo/scene.yaml ] || fail "the run did not copy its scene to scene.yaml"
+grep -q "^name,seconds,calls" demo/timers.csv || fail "the run wrote no timers.csv"
+
+"$breach" plot demo --field decay_u --out u.png >/dev/null || fail "plot --field failed"
+is_png u.png || fail "u.png is not a PNG"
+"$breach" -l warn plot demo -F decay_u_copy --time 0.5 --edges --cmap viridis >/dev/null ||
+  fail "plot --time failed"
+is_png demo/plot-decay_u_copy.png || fail "default output name"
+"$breach" plot demo -F decay_u --every --out seq/u.png >/dev/null 2>&1 &&
+  fail "plot --every into a missing directory succeeded"
+mkdir seq
+"$breach" plot demo -F decay_u --every --out seq/u.png >/dev/null || fail "plot --every failed"
+n=$(ls seq | grep -c '^u-[0-9][0-9][0-9][0-9]\.png$')
+[ "$n" -eq 5 ] || fail "plot --every wrote $n images, expected 5 (one per output time)"
+printf '# measured\nt,u\n0,1.5\n1,0.33\n2,0.07\n' >ref.csv
+"$breach" plot demo --probe centre --reference ref.csv --out probe.png >/dev/null ||
+  fail "plot --probe failed"
+is_png probe.png || fail "probe.png is not a PNG"
+"$breach" plot demo --probe centre --y decay_u --x t --point 0 --out p0.png >/dev/null ||
+  fail "plot --probe --point failed"
+"$breach" report demo >/dev/null || fail "report failed"
+grep -q 'src="data:image/png;base64,' demo/report.html || fail "report has no embedded image"
+grep -q 'probe-centre.csv' demo/report.html || fail "report has no probe figure"
+grep -q 'decay_u' demo/report.html || fail "report has no field figure"
+grep -q '<h2>Timers</h2>' demo/report.html && grep -q '<td>wall</td>' demo/report.html ||
+  fail "report has no timer table"
+grep -q 'src="[^d]' demo/report.html && fail "report refers to an external file"
+"$breach" plot --help | grep -q -- "--contour" || fail "plot --help"
+
+mkdir empty
+printf 't,a\n0,1\n1,x\n' >demo/series-bad.csv
+expect_error "missing run directory" "run directory 'nope'.*No such file" plot nope -F decay_u
+expect_error "missing run.h5" "empty/run.h5.*No such file" plot empty -F decay_u
+expect_error "unknown field" "no field 'decay_v'.*did you mean 'decay_u'" plot demo -F decay_v
+expect_error "no field chosen" "choose what to draw.*decay_u" plot demo
+expect_error "time outside the run" "time 9 s is outside.*0 s to 2 s" plot demo -F decay_u --time 9
+expect_error "component of a scalar" "field 'decay_u' is a scalar" plot demo -F decay_u -c x
+expect_error "unknown colour map" "did you mean 'viridis'" plot demo -F decay_u --cmap viridus
+expect_error "unreadable CSV" "series-nope.csv: No such file" plot demo --series nope
+expect_error "malformed CSV" "series-bad.csv:3: expected 2 numbers" plot demo --series bad
+expect_error "unknown column" "no column 'decay_uu'.*did you mean 'decay_u'" plot demo --probe centre --y decay_uu
+expect_error "bad reference" "nope.csv: No such file" plot demo --probe centre --reference nope.csv
+expect_error "report of a missing directory" "run directory 'nope'" report nope
+
+if [ "$failures" -ne 0 ]; then
+  echo "plot: $failures failure(s)"
+  exit 1
+fi
+echo "plot: all checks passed"
