@@ -28,6 +28,8 @@
 #define MARKER_R 4.0
 #define LEGEND_ROW 18.0
 #define LEGEND_SWATCH 26.0
+/* [px] margin around the legend in which a data point counts as hidden. */
+#define LEGEND_PAD 6.0
 /* Lines listed in the legend; more would hide the data. */
 #define LEGEND_MAX 12
 /* Relative distance from the line through a probe's end points below which
@@ -358,7 +360,25 @@ static void chart_legend(cairo_t *cr, const struct breach_chart *c,
   }
   if (n == 0 || (n == 1 && c->n_lines == 1)) return;
   double bw = wmax + LEGEND_SWATCH + 22, bh = (double)n * LEGEND_ROW + 10;
+  /* the corner of the plot area that hides the fewest data points */
   double bx = f->left + f->w - bw - 8, by = f->top + 8;
+  size_t least = (size_t)-1;
+  for (int k = 0; k < 4; k++) {
+    double cx = k & 1 ? f->left + 8 : f->left + f->w - bw - 8;
+    double cy = k & 2 ? f->top + f->h - bh - 8 : f->top + 8;
+    size_t hidden = 0;
+    for (size_t l = 0; l < c->n_lines; l++)
+      for (size_t i = 0; i < c->lines[l].n; i++) {
+        double px = xpx(f, c->lines[l].x[i]), py = ypx(f, c->lines[l].y[i]);
+        hidden += px >= cx - LEGEND_PAD && px <= cx + bw + LEGEND_PAD &&
+                  py >= cy - LEGEND_PAD && py <= cy + bh + LEGEND_PAD;
+      }
+    if (hidden < least) {
+      least = hidden;
+      bx = cx;
+      by = cy;
+    }
+  }
   cairo_rectangle(cr, bx, by, bw, bh);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
   cairo_fill_preserve(cr);

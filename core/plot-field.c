@@ -46,7 +46,7 @@
 /* [px] contour line and halo widths, particle dot radius. */
 #define CONTOUR_W 2.0
 #define CONTOUR_HALO_W 4.5
-#define PARTICLE_R 1.6
+#define PARTICLE_R 2.2
 /* A range narrower than this fraction of its magnitude (or of 1) is
  * treated as constant and widened so that the colour bar has ticks. */
 #define RANGE_FLAT 1e-12
@@ -364,7 +364,11 @@ static void draw_particles(cairo_t *cr, const double *xyz, size_t n,
     cairo_new_sub_path(cr);
     cairo_arc(cr, px, py, PARTICLE_R, 0, 2 * M_PI);
   }
-  cairo_set_source_rgba(cr, 0.0, 0.0, 0.0, 0.8);
+  /* dark dots with a light rim: visible on both ends of every map */
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke_preserve(cr);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_fill(cr);
 }
 
