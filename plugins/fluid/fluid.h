@@ -59,6 +59,7 @@ struct fluid {
   double g[FLUID_MAX_DIM]; /* [m/s^2] */
   double cfl, cfl_reject; /* [1] */
   double stab_conv, stab_pres; /* [1] factors of 1/dt in tau */
+  double stab_porous;     /* [1] largest tau alpha of the pressure tau */
   bool own_materials;     /* porosity/diameter set from `materials` */
   const struct breach_instance *law;
 

@@ -41,7 +41,12 @@ static const struct breach_param fluid_params[] = {
    NULL, 0, "factor of 1/dt in the convective OSS time tau (reference: 0.1; "
    "smaller adds more stabilisation at small steps)"},
   {"stab_dt_pressure", BREACH_PARAM_DOUBLE, "1", "1.0", 0, INFINITY, 0, NULL,
-   0, "factor of 1/dt in the pressure OSS time tau (reference: 1.0)"},
+   0, "factor of 1/dt in the pressure stabilisation time tau (reference: "
+   "1.0)"},
+  {"stab_porous", BREACH_PARAM_DOUBLE, "1", "0.0005", 0, 1,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "bound on tau alpha of the pressure "
+   "stabilisation at and next to porous nodes: the stabilisation lets mass "
+   "through a porosity jump in proportion to tau alpha"},
   BREACH_PARAM_END,
 };
 
@@ -72,6 +77,7 @@ static int fluid_create(void *state, const struct breach_env *env)
   f->cfl_reject = breach_param_double(env->params, "cfl_reject");
   f->stab_conv = breach_param_double(env->params, "stab_dt_convection");
   f->stab_pres = breach_param_double(env->params, "stab_dt_pressure");
+  f->stab_porous = breach_param_double(env->params, "stab_porous");
   f->law = breach_param_instance(env->params, "resistance");
   f->own_materials =
       strcmp(breach_param_string(env->params, "porosity_from"), "materials") == 0;

@@ -81,11 +81,10 @@ static void step_prepare(struct fluid *f, const double *u, const double *p,
     }
     double h = f->e.havg[i];
     double base = 2.0 * sqrt(s) / h + 4.0 * f->nu / (h * h) + f->alpha[i];
-    f->tauc[i] = 1.0 / (base + f->stab_conv / dt);
-    f->taup[i] = 1.0 / (base + f->stab_pres / dt);
-    double pc[FLUID_MAX_DIM] = {0}, pp[FLUID_MAX_DIM] = {0};
+    double pc[FLUID_MAX_DIM] = {0}, pp[FLUID_MAX_DIM] = {0}, amax = 0;
     for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
       breach_idx j = m->n2n[k];
+      amax = fmax(amax, f->alpha[j]);
       const double *g = f->e.gij + (size_t)k * (size_t)d;
       double ag = 0;
       for (int a = 0; a < d; a++) ag += ai[a] * g[a];
@@ -94,6 +93,8 @@ static void step_prepare(struct fluid *f, const double *u, const double *p,
         pp[a] += g[a] * (p[j] - p[i]);
       }
     }
+    f->tauc[i] = 1.0 / (base + f->stab_conv / dt);
+    f->taup[i] = 1.0 / (base + f->stab_pres / dt + amax / f->stab_porous);
     for (int a = 0; a < d; a++) {
       f->pic[(size_t)i * (size_t)d + (size_t)a] = pc[a] / f->e.mass[i];
       f->pip[(size_t)i * (size_t)d + (size_t)a] = pp[a] / f->e.mass[i];
@@ -187,42 +188,53 @@ static int momentum(struct fluid *f, const double *p, const double *us,
   return BREACH_OK;
 }
 
-/* Pressure increment: (dt' + tau) n L dp = -rho D u* - tau n (L p - P pi),
- * dt' = dt / (1 + dt alpha); Dirichlet rows where the pressure is given. */
+/* Pressure increment: (dt' + tau) n L dp = -rho D u* - tau n S(p),
+ * dt' = dt / (1 + dt alpha), with Dirichlet rows where the pressure is
+ * given.  S is the stabilising term int grad N_i . r of the momentum
+ * residual per porosity r = grad p + f + (rho / n) a.grad u,
+ * f = rho alpha (u - u_s) / n - rho g, at u0 (see docs/theory-fluid.md:
+ * the orthogonal projection of grad p alone leaves a mass source at every
+ * porosity jump, where grad p jumps too). */
 static int pressure(struct fluid *f, const double *ustar, const double *p,
-                    double dt)
+                    const double *us, double dt)
 {
   const int d = f->dim;
   const struct breach_mesh *m = f->mesh;
   const double *por = breach_field_data(f->f_n, 0);
+  const double *u0 = f->u0;
   double *val = f->A->val;
 #pragma omp parallel for schedule(static)
   for (breach_idx i = 0; i < f->n; i++) {
     const double ni = por[i];
     const double wi = ni * (dt / (1.0 + dt * f->alpha[i]) + f->taup[i]);
-    const double ti = ni * f->taup[i];
-    double diag = 0, bi = 0;
+    double ai[FLUID_MAX_DIM];
+    for (int a = 0; a < d; a++) ai[a] = u0[(size_t)i * (size_t)d + (size_t)a] / ni;
+    double diag = 0, div = 0, stab = 0;
     const double *ui = ustar + (size_t)i * (size_t)d;
     for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
       breach_idx j = m->n2n[k];
       const double *g = f->e.gij + (size_t)k * (size_t)d;
       const double *gt = f->e.gji + (size_t)k * (size_t)d;
-      double div = 0, ppi = 0;
+      const double *L = f->e.lap + (size_t)k * (size_t)(d * d);
+      const double rj = f->rho * f->alpha[j] / por[j];
       for (int a = 0; a < d; a++) {
-        div += g[a] * (ustar[(size_t)j * (size_t)d + (size_t)a] - ui[a]);
-        ppi += gt[a] * f->pip[(size_t)j * (size_t)d + (size_t)a];
+        const size_t ja = (size_t)j * (size_t)d + (size_t)a;
+        const size_t ia = (size_t)i * (size_t)d + (size_t)a;
+        div += g[a] * (ustar[ja] - ui[a]);
+        double fj = rj * (u0[ja] - us[ja]) - f->rho * f->g[a];
+        double la = 0;
+        for (int c = 0; c < d; c++) la += L[a * d + c] * ai[c];
+        stab += gt[a] * fj + f->rho / ni * la * (u0[ja] - u0[ia]);
       }
-      bi += -f->rho * div + ti * ppi;
+      stab += f->e.lsc[k] * (p[j] - p[i]);
       if (j == i) continue;
       const double nj = por[j];
       const double wj = nj * (dt / (1.0 + dt * f->alpha[j]) + f->taup[j]);
-      const double tij = 0.5 * (ti + nj * f->taup[j]);
       val[k] = 0.5 * (wi + wj) * f->e.lsc[k];
       diag -= val[k];
-      bi -= tij * f->e.lsc[k] * (p[j] - p[i]);
     }
     val[f->e.diag[i]] = diag;
-    f->b[i] = bi;
+    f->b[i] = -f->rho * div - ni * f->taup[i] * stab;
     f->dfix[i] = f->pfixed[i] || (f->pinned && i == 0);
     f->dp[i] = f->pfixed[i] ? f->pfix[i] - p[i] : 0.0;
   }
@@ -276,7 +288,7 @@ int fluid_step(struct fluid *f, double t, double dt)
   BREACH_CALL(rc);
 
   breach_timer_start(f->t_pres);
-  rc = pressure(f, u, pold, dt);
+  rc = pressure(f, u, pold, us, dt);
   breach_timer_stop(f->t_pres);
   BREACH_CALL(rc);
 

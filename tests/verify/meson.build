@@ -6,6 +6,7 @@ verify_tests = {}
 # water: fluid-levelset
 verify_tests += {
   'fluid-cavity' : files('fluid-cavity.c'),
+  'fluid-channel' : files('fluid-channel.c'),
 }
 
 foreach name, src : verify_tests
