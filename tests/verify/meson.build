@@ -9,6 +9,11 @@ verify_tests += {
   'fluid-channel' : files('fluid-channel.c'),
 }
 
+# structure: constitutive laws
+verify_tests += {
+  'bingham-poiseuille' : files('bingham-poiseuille.c'),
+}
+
 foreach name, src : verify_tests
   test('verify/' + name,
     executable('verify-' + name, src,
