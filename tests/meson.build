@@ -29,9 +29,12 @@ test('unit/cli', find_program('cli/cli.sh'),
   timeout : 300)
 
 # breach plot and breach report on the demo run, and their bad inputs.
+plot_cli_env = test_env
+plot_cli_env.set('LSAN_OPTIONS', 'suppressions=' +
+                 meson.current_source_dir() / 'unit/lsan-fontconfig.supp')
 test('unit/plot-cli', find_program('cli/plot.sh'),
   args : [breach_exe],
-  env : test_env,
+  env : plot_cli_env,
   suite : 'unit',
   depends : breach_plugin_targets,
   timeout : 120)

@@ -49,12 +49,20 @@ unit_tests += {
 unit_tests += {
   'pfem2-particles' : files('pfem2-particles.c',
                             '../../plugins/structure/pfem2-particles.c'),
+  'pfem2-input' : files('pfem2-input.c'),
 }
 
-# plots and reports
-unit_tests += {
-  'plot' : files('plot.c'),
-}
+# plots and reports: fontconfig's process-lifetime cache is not a leak
+plot_env = test_env
+plot_env.set('LSAN_OPTIONS', 'suppressions=' +
+             meson.current_source_dir() / 'lsan-fontconfig.supp')
+test('unit/plot',
+  executable('unit-plot', 'plot.c',
+    dependencies : [test_common_dep],
+    export_dynamic : true),
+  suite : 'unit',
+  env : plot_env,
+  timeout : 120)
 
 # Every resistance law on the plugin path through the same checks,
 # including the out-of-tree example, built here against this tree's headers
