@@ -8,9 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Gradients of the barycentric shape functions of element e (nv * dim,
- * interleaved) from the inverse of the Jacobian of x -> (x1-x0, ...). */
-static void element_gradients(const struct breach_mesh *m, breach_idx e,
+/* From the inverse of the Jacobian of x -> (x1-x0, ...). */
+void fluid_element_gradients(const struct breach_mesh *m, breach_idx e,
                               double *grad)
 {
   const int d = m->dim, nv = d + 1;
@@ -88,7 +87,7 @@ int fluid_edges_build(struct fluid *f)
     for (breach_idx q = m->n2e_ptr[i]; q < m->n2e_ptr[i + 1]; q++) {
       breach_idx el = m->n2e[q];
       const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
-      element_gradients(m, el, grad);
+      fluid_element_gradients(m, el, grad);
       double vol = m->elem_volume[el];
       int li = 0;
       while (li < nv && v[li] != i) li++;

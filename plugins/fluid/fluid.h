@@ -75,11 +75,25 @@ struct fluid {
   double *slip_basis;      /* n * dim * dim, orthonormal */
   unsigned char *pfixed;   /* pressure given (outlet) */
   double *pfix;            /* n */
-  bool pinned;             /* no pressure condition: node 0 holds p = 0 */
+  bool has_pfix;           /* some boundary gives the pressure */
+  bool pinned;             /* no pressure condition and no dry node:
+                              node 0 holds p = 0 */
 
-  /* active nodes (wet and extrapolation layers) */
+  /* free surface: wet nodes (momentum and pressure) and the band of wet
+   * nodes and extrapolation layers (level set, extrapolation) */
+  bool free_surface;      /* `initial` gave water and air */
+  int n_layers;           /* dry layers kept active */
+  int redistance_every;   /* steps between re-distancing */
+  bool conserve_volume;   /* shift phi to keep the water volume */
+  double volume0;         /* [m^3] (per m in 2D) water volume to keep */
   breach_idx n_active;
-  breach_idx *active;
+  breach_idx *active;     /* wet nodes */
+  breach_idx n_band;
+  breach_idx *band;       /* wet nodes, then layer 1, 2, ... */
+  int *layer;             /* 0 wet, k dry layer k, -1 inactive */
+  double *p0, *phik, *phir, *lsproj, *lstau, *dist, *ptarget;
+  unsigned char *known, *mark;
+  breach_idx *queue;
 
   /* porous nodes: batched law evaluation */
   breach_idx n_porous;
@@ -103,6 +117,27 @@ struct fluid {
 /* Edge operators, lumped mass and element sizes of the mesh (once). */
 int fluid_edges_build(struct fluid *f);
 void fluid_edges_free(struct fluid_edges *e);
+
+/* Gradients of the barycentric shape functions of element e (nv * dim,
+ * interleaved). */
+void fluid_element_gradients(const struct breach_mesh *m, breach_idx e,
+                             double *grad);
+
+/* Wet list, band and layers from phi. */
+void fluid_layers(struct fluid *f, const double *phi);
+/* Velocity u, pressure p and its gradient gp (given on the wet nodes)
+ * extrapolated over the band layers; zero outside the band. */
+void fluid_extrapolate(struct fluid *f, double *u, double *p, double *gp);
+/* phi from phi0 convected over dt with the pore velocity of u (RK4, OSS),
+ * on the band. */
+void fluid_levelset_convect(struct fluid *f, const double *u,
+                            const double *phi0, double *phi, double dt);
+/* Re-distance phi keeping its sign. */
+void fluid_redistance(struct fluid *f, double *phi);
+/* [m^d] pore water volume: porosity times the volume where phi < 0. */
+double fluid_water_volume(const struct fluid *f, const double *phi);
+/* Read `initial` into phi and a hydrostatic first pressure. */
+int fluid_initial_read(struct fluid *f, const breach_snode *node);
 
 /* Read the `boundaries` tree and fill the per-node conditions. */
 int fluid_bc_read(struct fluid *f, const breach_snode *list);

@@ -31,6 +31,14 @@ static const struct breach_param fluid_params[] = {
   {"boundaries", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
    "list of {name: group, type: slip|noslip|velocity|discharge|pressure, "
    "value, width}; unlisted boundaries are free (zero traction)"},
+  {"initial", BREACH_PARAM_TREE, NULL, "{}", 0, 0, 0, NULL, 0,
+   "initial water: {level: z} (water below the height z) and/or {boxes: "
+   "[{min, max}, ...]}; empty: the whole mesh is water (no free surface)"},
+  {"layers", BREACH_PARAM_INT, NULL, "5", 3, 50, 0, NULL, 0,
+   "dry node layers into which velocity and pressure are extrapolated "
+   "(reference: 5; the level set moves through them)"},
+  {"redistance_every", BREACH_PARAM_INT, NULL, "5", 0, 1000000, 0, NULL, 0,
+   "steps between re-distancing of the level set (reference: 5; 0: never)"},
   {"cfl", BREACH_PARAM_DOUBLE, "1", "0.5", 0, 1, BREACH_PARAM_MIN_EXCLUSIVE,
    NULL, 0, "safety factor on the convective and viscous step limit "
    "(reference solver: 0.5)"},
@@ -79,6 +87,8 @@ static int fluid_create(void *state, const struct breach_env *env)
   f->stab_pres = breach_param_double(env->params, "stab_dt_pressure");
   f->stab_porous = breach_param_double(env->params, "stab_porous");
   f->law = breach_param_instance(env->params, "resistance");
+  f->n_layers = (int)breach_param_int(env->params, "layers");
+  f->redistance_every = (int)breach_param_int(env->params, "redistance_every");
   f->own_materials =
       strcmp(breach_param_string(env->params, "porosity_from"), "materials") == 0;
   BREACH_CHECK(f->dim == 2 || f->dim == 3, f->ctx, BREACH_ERR_INPUT,
@@ -109,7 +119,9 @@ static int alloc_work(struct fluid *f)
     if (!*vec[k]) return BREACH_ERR_NOMEM;
   }
   double **sc[] = {&f->pfix, &f->por_n, &f->por_d, &f->por_s, &f->por_sec,
-                   &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b};
+                   &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b, &f->p0,
+                   &f->phik, &f->phir, &f->lsproj, &f->lstau, &f->dist,
+                   &f->ptarget};
   for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
     *sc[k] = calloc(n, sizeof **sc[k]);
     if (!*sc[k]) return BREACH_ERR_NOMEM;
@@ -121,8 +133,14 @@ static int alloc_work(struct fluid *f)
   f->dfix = calloc(n, 1);
   f->active = calloc(n, sizeof *f->active);
   f->porous = calloc(n, sizeof *f->porous);
+  f->band = calloc(n, sizeof *f->band);
+  f->layer = calloc(n, sizeof *f->layer);
+  f->queue = calloc(n, sizeof *f->queue);
+  f->known = calloc(n, 1);
+  f->mark = calloc(n, 1);
   if (!f->slip_basis || !f->slip_k || !f->node_bc || !f->pfixed || !f->dfix ||
-      !f->active || !f->porous)
+      !f->active || !f->porous || !f->band || !f->layer || !f->queue ||
+      !f->known || !f->mark)
     return BREACH_ERR_NOMEM;
   return BREACH_OK;
 }
@@ -171,26 +189,29 @@ static int fluid_init(void *state, double t0)
     BREACH_CALL(fluid_materials_read(f, breach_param_node(prm, "materials")));
   BREACH_CALL(check_materials(f));
   BREACH_CALL(fluid_bc_read(f, breach_param_node(prm, "boundaries")));
-  f->pinned = true;
-  for (breach_idx i = 0; i < f->n && f->pinned; i++)
-    if (f->pfixed[i]) f->pinned = false;
+  for (breach_idx i = 0; i < f->n; i++)
+    if (f->pfixed[i]) f->has_pfix = true;
 
-  f->n_active = f->n;
-  for (breach_idx i = 0; i < f->n; i++) f->active[i] = i;
-  double *phi = breach_field_data(f->f_phi, 0);
-  for (breach_idx i = 0; i < f->n; i++) phi[i] = -1.0;
-  double *u = breach_field_data(f->f_u, 0);
-  fluid_bc_apply(f, u);
+  BREACH_CALL(fluid_initial_read(f, breach_param_node(prm, "initial")));
+  fluid_layers(f, breach_field_data(f->f_phi, 0));
+  /* the first dry layer continues the hydrostatic pressure linearly, as
+   * the free-surface condition of every later step does, so that the
+   * first pressure gradients at the surface do not kick the water */
+  double *p = breach_field_data(f->f_p, 0);
+  const double *phi = breach_field_data(f->f_phi, 0);
+  for (breach_idx i = 0; i < f->n; i++)
+    if (f->layer[i] == 1) p[i] = -f->rho * fabs(f->g[f->dim - 1]) * phi[i];
+  fluid_bc_apply(f, breach_field_data(f->f_u, 0));
 
   BREACH_CALL(breach_csr_create_from_graph(f->ctx, f->n, f->mesh->n2n_ptr,
                                            f->mesh->n2n, 1, &f->A));
   BREACH_CALL(breach_solver_create(f->ctx, BREACH_SOLVER_CHOLMOD, f->A,
                                    &f->solver));
-  char tname[128];
-  snprintf(tname, sizeof tname, "fluid/momentum");
-  f->t_mom = breach_timer_get(f->ctx, tname);
-  snprintf(tname, sizeof tname, "fluid/pressure");
-  f->t_pres = breach_timer_get(f->ctx, tname);
+  f->t_mom = breach_timer_get(f->ctx, "fluid/momentum");
+  f->t_pres = breach_timer_get(f->ctx, "fluid/pressure");
+  f->t_ls = breach_timer_get(f->ctx, "fluid/levelset");
+  f->t_redist = breach_timer_get(f->ctx, "fluid/redistance");
+  f->t_extra = breach_timer_get(f->ctx, "fluid/extrapolate");
   return BREACH_OK;
 }
 
@@ -239,7 +260,9 @@ static void fluid_destroy(void *state)
   fluid_edges_free(&f->e);
   double *bufs[] = {f->ufix, f->u0, f->uk, f->acc, f->rhs, f->pic, f->pip,
                     f->pfix, f->por_n, f->por_d, f->por_s, f->por_sec,
-                    f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis};
+                    f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis,
+                    f->p0, f->phik, f->phir, f->lsproj, f->lstau, f->dist,
+                    f->ptarget};
   for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
   free(f->slip_k);
   free(f->node_bc);
@@ -247,6 +270,11 @@ static void fluid_destroy(void *state)
   free(f->dfix);
   free(f->active);
   free(f->porous);
+  free(f->band);
+  free(f->layer);
+  free(f->queue);
+  free(f->known);
+  free(f->mark);
   breach_solver_destroy(&f->solver);
   breach_csr_destroy(&f->A);
 }

@@ -18,8 +18,8 @@ double fluid_dt_limit(const struct fluid *f, const double *u, double cfl)
   const int d = f->dim;
   const double *por = breach_field_data(f->f_n, 0);
   double dt = INFINITY;
-  for (breach_idx q = 0; q < f->n_active; q++) {
-    breach_idx i = f->active[q];
+  for (breach_idx q = 0; q < f->n_band; q++) {
+    breach_idx i = f->band[q];
     double s = 0;
     for (int a = 0; a < d; a++) s += u[(size_t)i * (size_t)d + (size_t)a] * u[(size_t)i * (size_t)d + (size_t)a];
     double h = f->e.hmin[i];
@@ -161,8 +161,8 @@ static void rk_update(const struct fluid *f, const double *u0, const double *r,
   }
 }
 
-static int momentum(struct fluid *f, const double *p, const double *us,
-                    double dt, double *ustar)
+static void momentum(struct fluid *f, const double *p, const double *us,
+                     double dt, double *ustar)
 {
   const int d = f->dim;
   const size_t nd = (size_t)f->n * (size_t)d;
@@ -185,7 +185,6 @@ static int momentum(struct fluid *f, const double *p, const double *us,
   }
   rk_update(f, f->u0, f->acc, dt, ustar);
   fluid_bc_apply(f, ustar);
-  return BREACH_OK;
 }
 
 /* Pressure increment: (dt' + tau) n L dp = -rho D u* - tau n S(p),
@@ -205,6 +204,13 @@ static int pressure(struct fluid *f, const double *ustar, const double *p,
   double *val = f->A->val;
 #pragma omp parallel for schedule(static)
   for (breach_idx i = 0; i < f->n; i++) {
+    if (f->layer[i] != 0) {
+      /* dry: the free-surface pressure (a Dirichlet row) */
+      f->dfix[i] = 1;
+      f->dp[i] = f->ptarget[i] - p[i];
+      f->b[i] = 0;
+      continue;
+    }
     const double ni = por[i];
     const double wi = ni * (dt / (1.0 + dt * f->alpha[i]) + f->taup[i]);
     double ai[FLUID_MAX_DIM];
@@ -268,33 +274,84 @@ static void correct(struct fluid *f, const double *ustar, double dt, double *u)
   fluid_bc_apply(f, u);
 }
 
+/* Free-surface pressure on the dry nodes: on the first dry layer the
+ * value that puts p = 0 on the interface, (grad p . grad phi / |grad phi|)
+ * phi, from the extrapolated gradient; 0 further out. */
+static void surface_pressure(struct fluid *f, const double *phi)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+#pragma omp parallel for schedule(static)
+  for (breach_idx i = 0; i < f->n; i++) {
+    f->ptarget[i] = 0;
+    if (f->layer[i] != 1) continue;
+    double gphi[FLUID_MAX_DIM] = {0}, len = 0, gn = 0;
+    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
+      const double *g = f->e.gij + (size_t)k * (size_t)d;
+      for (int a = 0; a < d; a++) gphi[a] += g[a] * (phi[m->n2n[k]] - phi[i]);
+    }
+    for (int a = 0; a < d; a++) len += gphi[a] * gphi[a];
+    len = sqrt(len);
+    if (len <= 0) continue;
+    for (int a = 0; a < d; a++)
+      gn += f->pip[(size_t)i * (size_t)d + (size_t)a] * gphi[a] / len;
+    f->ptarget[i] = gn * phi[i];
+  }
+}
+
 int fluid_step(struct fluid *f, double t, double dt)
 {
   (void)t;
   const size_t nd = (size_t)f->n * (size_t)f->dim;
   double *u = breach_field_data(f->f_u, 0);
   double *p = breach_field_data(f->f_p, 0);
-  const double *pold = breach_field_data(f->f_p, 1);
+  double *phi = breach_field_data(f->f_phi, 0);
+  const double *phi_old = breach_field_data(f->f_phi, 1);
   const double *us = breach_field_data(f->f_us, 0);
   memcpy(f->u0, breach_field_data(f->f_u, 1), nd * sizeof *f->u0);
+  memcpy(f->p0, breach_field_data(f->f_p, 1), (size_t)f->n * sizeof *f->p0);
 
-  breach_timer_start(f->t_mom);
+  /* 1. extrapolate from the wet set of phi^n */
   int rc = porous_update(f, f->u0, us);
-  if (!rc) {
-    step_prepare(f, f->u0, pold, dt);
-    rc = momentum(f, pold, us, dt, u);
-  }
-  breach_timer_stop(f->t_mom);
   BREACH_CALL(rc);
+  if (f->free_surface) {
+    breach_timer_start(f->t_extra);
+    fluid_layers(f, phi_old);
+    step_prepare(f, f->u0, f->p0, dt);
+    fluid_extrapolate(f, f->u0, f->p0, f->pip);
+    breach_timer_stop(f->t_extra);
 
+    /* 2. convect phi; 3. re-distance every few steps */
+    breach_timer_start(f->t_ls);
+    fluid_levelset_convect(f, f->u0, phi_old, phi, dt);
+    breach_timer_stop(f->t_ls);
+    if (f->redistance_every > 0 &&
+        (f->steps + 1) % f->redistance_every == 0) {
+      breach_timer_start(f->t_redist);
+      fluid_redistance(f, phi);
+      breach_timer_stop(f->t_redist);
+    }
+    fluid_layers(f, phi);
+  }
+
+  /* 4. momentum on the new wet set, dry band nodes keep the extrapolation */
+  breach_timer_start(f->t_mom);
+  step_prepare(f, f->u0, f->p0, dt);
+  memcpy(u, f->u0, nd * sizeof *u);
+  momentum(f, f->p0, us, dt, u);
+  breach_timer_stop(f->t_mom);
+
+  /* 5. free-surface pressure; 6. pressure increment */
   breach_timer_start(f->t_pres);
-  rc = pressure(f, u, pold, us, dt);
+  surface_pressure(f, phi);
+  f->pinned = !f->has_pfix && f->n_active == f->n;
+  rc = pressure(f, u, f->p0, us, dt);
   breach_timer_stop(f->t_pres);
   BREACH_CALL(rc);
 
-  /* u holds u*: correct it in place through a copy in uk */
+  /* 7. correction */
   memcpy(f->uk, u, nd * sizeof *f->uk);
   correct(f, f->uk, dt, u);
-  for (breach_idx i = 0; i < f->n; i++) p[i] = pold[i] + f->dp[i];
+  for (breach_idx i = 0; i < f->n; i++) p[i] = f->p0[i] + f->dp[i];
   return BREACH_OK;
 }

@@ -7,6 +7,7 @@ verify_tests = {}
 verify_tests += {
   'fluid-cavity' : files('fluid-cavity.c'),
   'fluid-channel' : files('fluid-channel.c'),
+  'fluid-tank' : files('fluid-tank.c'),
 }
 
 # structure: constitutive laws

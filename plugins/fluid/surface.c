@@ -1,0 +1,428 @@
+/* fluid-levelset: the free surface.
+ *
+ * Wet nodes have phi < 0.  Layer 0 is the wet set; layer k + 1 holds the
+ * dry neighbours of layer k, up to `layers`; only the wet nodes and these
+ * layers are active.  Velocity and pressure are extrapolated layer by
+ * layer, phi is convected with the pore velocity over the same band, and
+ * re-distanced every few steps (exact distance to the element's zero plane
+ * in cut elements, then an element-wise eikonal update outward). */
+#include "fluid.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* RK4 stage fractions and weights (as in the momentum step). */
+static const double LS_C[3] = {0.5, 0.5, 1.0};
+static const double LS_W[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+
+void fluid_layers(struct fluid *f, const double *phi)
+{
+  const struct breach_mesh *m = f->mesh;
+  breach_idx nb = 0, nw = 0;
+  for (breach_idx i = 0; i < f->n; i++) {
+    f->layer[i] = phi[i] < 0 ? 0 : -1;
+    if (phi[i] < 0) {
+      f->band[nb++] = i;
+      f->active[nw++] = i;
+    }
+  }
+  f->n_active = nw;
+  breach_idx start = 0;
+  for (int k = 1; k <= f->n_layers; k++) {
+    breach_idx end = nb;
+    for (breach_idx q = start; q < end; q++) {
+      breach_idx i = f->band[q];
+      for (breach_idx e = m->n2n_ptr[i]; e < m->n2n_ptr[i + 1]; e++) {
+        breach_idx j = m->n2n[e];
+        if (f->layer[j] >= 0) continue;
+        f->layer[j] = k;
+        f->band[nb++] = j;
+      }
+    }
+    start = end;
+  }
+  f->n_band = nb;
+}
+
+void fluid_extrapolate(struct fluid *f, double *u, double *p, double *gp)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  /* dry nodes outside the band carry nothing */
+#pragma omp parallel for schedule(static)
+  for (breach_idx i = 0; i < f->n; i++) {
+    if (f->layer[i] >= 0) continue;
+    p[i] = 0;
+    for (int a = 0; a < d; a++) {
+      u[(size_t)i * (size_t)d + (size_t)a] = 0;
+      gp[(size_t)i * (size_t)d + (size_t)a] = 0;
+    }
+  }
+  /* band order is layer order: each node reads lower layers only */
+  for (breach_idx q = f->n_active; q < f->n_band; q++) {
+    breach_idx i = f->band[q];
+    const int k = f->layer[i];
+    double su[FLUID_MAX_DIM] = {0}, sg[FLUID_MAX_DIM] = {0}, sp = 0;
+    int cnt = 0;
+    const double *xi = m->x + (size_t)i * (size_t)d;
+    for (breach_idx e = m->n2n_ptr[i]; e < m->n2n_ptr[i + 1]; e++) {
+      breach_idx j = m->n2n[e];
+      if (f->layer[j] < 0 || f->layer[j] >= k) continue;
+      const double *xj = m->x + (size_t)j * (size_t)d;
+      double pj = p[j];
+      for (int a = 0; a < d; a++) {
+        su[a] += u[(size_t)j * (size_t)d + (size_t)a];
+        sg[a] += gp[(size_t)j * (size_t)d + (size_t)a];
+        pj += gp[(size_t)j * (size_t)d + (size_t)a] * (xi[a] - xj[a]);
+      }
+      sp += pj;
+      cnt++;
+    }
+    p[i] = sp / cnt;
+    for (int a = 0; a < d; a++) {
+      u[(size_t)i * (size_t)d + (size_t)a] = su[a] / cnt;
+      gp[(size_t)i * (size_t)d + (size_t)a] = sg[a] / cnt;
+    }
+  }
+}
+
+/* Right-hand side of phi_t + a . grad phi = 0 (a = u/n) with the OSS term
+ * of the momentum equation, on the band. */
+static void ls_rhs(struct fluid *f, const double *u, const double *phi,
+                   double *r)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  const double *por = breach_field_data(f->f_n, 0);
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_band; q++) {
+    breach_idx i = f->band[q];
+    double ai[FLUID_MAX_DIM];
+    for (int a = 0; a < d; a++) ai[a] = u[(size_t)i * (size_t)d + (size_t)a] / por[i];
+    double conv = 0, stab = 0;
+    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
+      breach_idx j = m->n2n[k];
+      const double *g = f->e.gij + (size_t)k * (size_t)d;
+      const double *gt = f->e.gji + (size_t)k * (size_t)d;
+      const double *L = f->e.lap + (size_t)k * (size_t)(d * d);
+      double ag = 0, agt = 0, ala = 0;
+      for (int a = 0; a < d; a++) {
+        ag += ai[a] * g[a];
+        agt += ai[a] * gt[a];
+        for (int c = 0; c < d; c++) ala += ai[a] * L[a * d + c] * ai[c];
+      }
+      double dphi = phi[j] - phi[i];
+      conv += ag * dphi;
+      stab += ala * dphi - agt * f->lsproj[j];
+    }
+    r[i] = -conv - f->lstau[i] * stab;
+  }
+}
+
+void fluid_levelset_convect(struct fluid *f, const double *u,
+                            const double *phi0, double *phi, double dt)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  const double *por = breach_field_data(f->f_n, 0);
+  /* tau and the projection a . grad phi at the start of the step */
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_band; q++) {
+    breach_idx i = f->band[q];
+    double ai[FLUID_MAX_DIM], s = 0;
+    for (int a = 0; a < d; a++) {
+      ai[a] = u[(size_t)i * (size_t)d + (size_t)a] / por[i];
+      s += ai[a] * ai[a];
+    }
+    double proj = 0;
+    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
+      const double *g = f->e.gij + (size_t)k * (size_t)d;
+      double ag = 0;
+      for (int a = 0; a < d; a++) ag += ai[a] * g[a];
+      proj += ag * (phi0[m->n2n[k]] - phi0[i]);
+    }
+    f->lsproj[i] = proj / f->e.mass[i];
+    double h = f->e.havg[i];
+    f->lstau[i] = 1.0 / (2.0 * sqrt(s) / h + f->stab_conv / dt);
+  }
+  memcpy(f->phik, phi0, (size_t)f->n * sizeof *f->phik);
+  memcpy(phi, phi0, (size_t)f->n * sizeof *phi);
+  for (int s = 0; s < 4; s++) {
+    ls_rhs(f, u, f->phik, f->phir);
+#pragma omp parallel for schedule(static)
+    for (breach_idx q = 0; q < f->n_band; q++) {
+      breach_idx i = f->band[q];
+      phi[i] += dt * LS_W[s] * f->phir[i];
+      if (s < 3) f->phik[i] = phi0[i] + LS_C[s] * dt * f->phir[i];
+    }
+  }
+}
+
+/* [m] eikonal update of node i from the known nodes of element el; +inf
+ * when no node of el is known.  The larger root of |grad d| = 1 over the
+ * element when all other nodes are known and the root is causal (not below
+ * them); otherwise the nearest known node plus the distance to it (which
+ * also covers a negative discriminant, where the front reaches the element
+ * too obliquely for a planar solution). */
+static double eikonal(const struct fluid *f, breach_idx el, breach_idx i,
+                      const double *dist, const unsigned char *known)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim, nv = d + 1;
+  const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+  double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM];
+  fluid_element_gradients(m, el, grad);
+  double A[FLUID_MAX_DIM] = {0}, bvec[FLUID_MAX_DIM] = {0};
+  double best = INFINITY, dmax = 0;
+  int nk = 0;
+  const double *xi = m->x + (size_t)i * (size_t)d;
+  for (int k = 0; k < nv; k++) {
+    const double *gk = grad + (size_t)k * (size_t)d;
+    if (v[k] == i) {
+      for (int a = 0; a < d; a++) bvec[a] = gk[a];
+      continue;
+    }
+    if (!known[v[k]]) continue;
+    nk++;
+    const double *xk = m->x + (size_t)v[k] * (size_t)d;
+    double r = 0;
+    for (int a = 0; a < d; a++) {
+      A[a] += dist[v[k]] * gk[a];
+      r += (xi[a] - xk[a]) * (xi[a] - xk[a]);
+    }
+    best = fmin(best, dist[v[k]] + sqrt(r));
+    dmax = fmax(dmax, dist[v[k]]);
+  }
+  if (nk < d) return best;
+  double qa = 0, qb = 0, qc = -1;
+  for (int a = 0; a < d; a++) {
+    qa += bvec[a] * bvec[a];
+    qb += 2 * A[a] * bvec[a];
+    qc += A[a] * A[a];
+  }
+  double disc = qb * qb - 4 * qa * qc;
+  if (disc < 0) return best;
+  double root = (-qb + sqrt(disc)) / (2 * qa);
+  return root >= dmax ? fmin(root, best) : best;
+}
+
+void fluid_redistance(struct fluid *f, double *phi)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim, nv = d + 1;
+  unsigned char *known = f->known;
+  double *dist = f->dist;
+  for (breach_idx i = 0; i < f->n; i++) {
+    known[i] = 0;
+    dist[i] = INFINITY;
+  }
+  /* nodes of cut elements: distance to the element's zero plane */
+  for (breach_idx el = 0; el < m->n_elems; el++) {
+    const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+    bool neg = false, pos = false;
+    for (int k = 0; k < nv; k++) {
+      if (phi[v[k]] < 0) neg = true;
+      else pos = true;
+    }
+    if (!neg || !pos) continue;
+    double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM], g[FLUID_MAX_DIM] = {0};
+    fluid_element_gradients(m, el, grad);
+    for (int k = 0; k < nv; k++)
+      for (int a = 0; a < d; a++) g[a] += phi[v[k]] * grad[(size_t)k * (size_t)d + (size_t)a];
+    double gn = 0;
+    for (int a = 0; a < d; a++) gn += g[a] * g[a];
+    gn = sqrt(gn);
+    if (gn <= 0) continue;
+    for (int k = 0; k < nv; k++) {
+      dist[v[k]] = fmin(dist[v[k]], fabs(phi[v[k]]) / gn);
+      known[v[k]] = 1;
+    }
+  }
+  /* outward, one graph layer at a time; each node gathers from its
+   * elements, so a layer is parallel and independent of thread count */
+  breach_idx nq = 0;
+  for (breach_idx i = 0; i < f->n; i++)
+    if (known[i]) f->queue[nq++] = i;
+  if (nq == 0) return;
+  breach_idx start = 0;
+  while (start < nq) {
+    breach_idx end = nq;
+    breach_idx first = nq;
+    for (breach_idx q = start; q < end; q++) {
+      breach_idx i = f->queue[q];
+      for (breach_idx e = m->n2n_ptr[i]; e < m->n2n_ptr[i + 1]; e++) {
+        breach_idx j = m->n2n[e];
+        if (known[j] || f->mark[j]) continue;
+        f->mark[j] = 1;
+        f->queue[nq++] = j;
+      }
+    }
+#pragma omp parallel for schedule(static)
+    for (breach_idx q = first; q < nq; q++) {
+      breach_idx i = f->queue[q];
+      double best = INFINITY;
+      for (breach_idx e = m->n2e_ptr[i]; e < m->n2e_ptr[i + 1]; e++)
+        best = fmin(best, eikonal(f, m->n2e[e], i, dist, known));
+      dist[i] = best;
+    }
+    for (breach_idx q = first; q < nq; q++) {
+      known[f->queue[q]] = 1;
+      f->mark[f->queue[q]] = 0;
+    }
+    start = end;
+  }
+  for (breach_idx i = 0; i < f->n; i++)
+    if (isfinite(dist[i])) phi[i] = phi[i] < 0 ? -dist[i] : dist[i];
+}
+
+/* Fraction of a simplex where the linear function with vertex values v
+ * (nv of them) is negative: the divided difference of (-t)_+^d over the
+ * values, with equal values separated by a tiny relative amount. */
+static double negative_fraction(const double *v, int nv)
+{
+  double s[FLUID_MAX_DIM + 1];
+  int neg = 0;
+  for (int k = 0; k < nv; k++) {
+    s[k] = v[k];
+    neg += v[k] < 0;
+  }
+  if (neg == 0) return 0;
+  if (neg == nv) return 1;
+  for (int a = 1; a < nv; a++)
+    for (int b = a; b > 0 && s[b] < s[b - 1]; b--) {
+      double t = s[b];
+      s[b] = s[b - 1];
+      s[b - 1] = t;
+    }
+  /* [1] relative separation of equal vertex values: far below any volume
+   * error that matters, far above round-off in the sum below */
+  const double sep = 1e-7 * (s[nv - 1] - s[0]);
+  for (int k = 1; k < nv; k++)
+    if (s[k] - s[k - 1] < sep) s[k] = s[k - 1] + sep;
+  const int d = nv - 1;
+  double frac = 0;
+  for (int i = 0; i < nv; i++) {
+    if (s[i] >= 0) continue;
+    double num = pow(-s[i], d), den = 1;
+    for (int k = 0; k < nv; k++)
+      if (k != i) den *= s[k] - s[i];
+    frac += num / den;
+  }
+  return fmin(1, fmax(0, frac));
+}
+
+double fluid_water_volume(const struct fluid *f, const double *phi)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int nv = f->dim + 1;
+  const double *por = breach_field_data(f->f_n, 0);
+  double vol = 0;
+  for (breach_idx el = 0; el < m->n_elems; el++) {
+    const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+    double val[FLUID_MAX_DIM + 1], nbar = 0;
+    for (int k = 0; k < nv; k++) {
+      val[k] = phi[v[k]];
+      nbar += por[v[k]] / nv;
+    }
+    vol += nbar * m->elem_volume[el] * negative_fraction(val, nv);
+  }
+  return vol;
+}
+
+/* [m] signed distance to the box [lo, hi] (negative inside). */
+static double box_distance(const double *x, const double *lo, const double *hi,
+                           int d)
+{
+  double out = 0, in = -INFINITY;
+  for (int a = 0; a < d; a++) {
+    double q = fmax(lo[a] - x[a], x[a] - hi[a]);
+    if (q > 0) out += q * q;
+    in = fmax(in, q);
+  }
+  return sqrt(out) + fmin(in, 0);
+}
+
+int fluid_initial_read(struct fluid *f, const breach_snode *node)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  double *phi = breach_field_data(f->f_phi, 0);
+  double *p = breach_field_data(f->f_p, 0);
+  const double g = fabs(f->g[d - 1]);
+  double lo[FLUID_MAX_DIM], hi[FLUID_MAX_DIM];
+  for (int a = 0; a < d; a++) {
+    lo[a] = INFINITY;
+    hi[a] = -INFINITY;
+  }
+  for (breach_idx i = 0; i < f->n; i++)
+    for (int a = 0; a < d; a++) {
+      lo[a] = fmin(lo[a], m->x[(size_t)i * (size_t)d + (size_t)a]);
+      hi[a] = fmax(hi[a], m->x[(size_t)i * (size_t)d + (size_t)a]);
+    }
+  double diag = 0;
+  for (int a = 0; a < d; a++) diag += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+  diag = sqrt(diag);
+  const breach_snode *level = breach_snode_get(node, "level");
+  const breach_snode *boxes = breach_snode_get(node, "boxes");
+  f->free_surface = level || boxes;
+  if (!f->free_surface) {
+    /* no free surface: the whole mesh is water */
+    for (breach_idx i = 0; i < f->n; i++) phi[i] = -diag;
+    return BREACH_OK;
+  }
+  for (breach_idx i = 0; i < f->n; i++) {
+    phi[i] = INFINITY;
+    p[i] = 0;
+  }
+  if (level) {
+    double z;
+    BREACH_CALL(breach_snode_double(f->ctx, level, "m", &z));
+    BREACH_CHECK(z > lo[d - 1], f->ctx, BREACH_ERR_INPUT, "%s: %s: initial "
+                 "water level %g m is not above the lowest point of the mesh "
+                 "(%g m): no water would lie in the mesh",
+                 breach_snode_where(level), f->name, z, lo[d - 1]);
+    for (breach_idx i = 0; i < f->n; i++) {
+      double y = m->x[(size_t)i * (size_t)d + (size_t)(d - 1)];
+      phi[i] = y - z;
+      p[i] = fmax(p[i], f->rho * g * (z - y));
+    }
+  }
+  if (boxes) {
+    BREACH_CHECK(breach_snode_kind(boxes) == BREACH_SNODE_SEQ, f->ctx,
+                 BREACH_ERR_INPUT, "%s: %s: initial boxes must be a list of "
+                 "{min, max}", breach_snode_where(boxes), f->name);
+    for (size_t k = 0; k < breach_snode_size(boxes); k++) {
+      const breach_snode *b = breach_snode_at(boxes, k);
+      const breach_snode *bmin = breach_snode_get(b, "min");
+      const breach_snode *bmax = breach_snode_get(b, "max");
+      BREACH_CHECK(bmin && bmax, f->ctx, BREACH_ERR_INPUT, "%s: %s: an "
+                   "initial box needs min and max", breach_snode_where(b),
+                   f->name);
+      double bl[FLUID_MAX_DIM], bh[FLUID_MAX_DIM], c[FLUID_MAX_DIM];
+      size_t nl = 0, nh = 0;
+      BREACH_CALL(breach_snode_doubles(f->ctx, bmin, "m", bl, (size_t)d, &nl));
+      BREACH_CALL(breach_snode_doubles(f->ctx, bmax, "m", bh, (size_t)d, &nh));
+      BREACH_CHECK(nl == (size_t)d && nh == (size_t)d, f->ctx,
+                   BREACH_ERR_INPUT, "%s: %s: box corners need %d coordinates",
+                   breach_snode_where(b), f->name, d);
+      for (int a = 0; a < d; a++) {
+        BREACH_CHECK(bh[a] > bl[a], f->ctx, BREACH_ERR_INPUT, "%s: %s: box "
+                     "max must exceed min in every coordinate",
+                     breach_snode_where(b), f->name);
+        c[a] = 0.5 * (bl[a] + bh[a]);
+      }
+      BREACH_CHECK(breach_mesh_locate(m, c, -1, NULL) >= 0, f->ctx,
+                   BREACH_ERR_INPUT, "%s: %s: initial water box %zu (centre "
+                   "%g, %g%s) lies outside the mesh", breach_snode_where(b),
+                   f->name, k, c[0], c[1], d == 3 ? ", ..." : "");
+      for (breach_idx i = 0; i < f->n; i++) {
+        const double *x = m->x + (size_t)i * (size_t)d;
+        double s = box_distance(x, bl, bh, d);
+        phi[i] = fmin(phi[i], s);
+        if (s <= 0) p[i] = fmax(p[i], f->rho * g * (bh[d - 1] - x[d - 1]));
+      }
+    }
+  }
+  return BREACH_OK;
+}
