@@ -182,7 +182,7 @@ bool breach_plot_dispatch(int argc, char **argv, int *status);
 int breach_report_copy_scene(breach_ctx *ctx, const char *scene_path,
                              const char *dir);
 /* Write every timer that ran to dir/timers.csv (name,seconds,calls),
- * wall [s] being the run's wall time (a row "wall"). */
+ * wall [s] being the wall time of the time loop (the row "time loop"). */
 int breach_report_write_timers(breach_ctx *ctx, const char *dir, double wall);
 
 /* The report page of a run directory: self-contained HTML. */

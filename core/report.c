@@ -19,6 +19,9 @@
 #define REPORT_PATH_MAX 4096
 /* Largest scene file copied or shown (a scene is a few kB). */
 #define REPORT_SCENE_MAX (4L << 20)
+/* Row of timers.csv with the wall time of the time loop (setup timers such
+ * as setup/mesh ran before it and are not part of it). */
+#define REPORT_LOOP_TIMER "time loop"
 /* Field whose zero contour is drawn over every field image: the free
  * surface of the fluid module (docs/output.md, shared field names). */
 #define REPORT_SURFACE_FIELD "water_level_set"
@@ -84,7 +87,7 @@ int breach_report_write_timers(breach_ctx *ctx, const char *dir, double wall)
   snprintf(path, sizeof path, "%s/timers.csv", dir);
   FILE *f = fopen(path, "w");
   BREACH_CHECK(f, ctx, BREACH_ERR_IO, "cannot write %s: %s", path, strerror(errno));
-  fprintf(f, "name,seconds,calls\nwall,%.6f,1\n", wall);
+  fprintf(f, "name,seconds,calls\n%s,%.6f,1\n", REPORT_LOOP_TIMER, wall);
   for (size_t i = 0; i < breach_ctx_timer_count(ctx); i++) {
     breach_timer *t = breach_ctx_timer_at(ctx, i);
     if (!breach_timer_calls(t)) continue;
@@ -300,7 +303,7 @@ static void section_timers(breach_ctx *ctx, FILE *f, const char *dir)
   char line[512];
   double wall = 0;
   bool header = true;
-  fputs("<table><tr><th>timer</th><th>seconds</th><th>share</th><th>calls</th></tr>\n", f);
+  fputs("<table><tr><th>timer</th><th>seconds</th><th>share of the time loop</th><th>calls</th></tr>\n", f);
   while (fgets(line, sizeof line, t)) {
     if (header) {
       header = false;
@@ -311,11 +314,13 @@ static void section_timers(breach_ctx *ctx, FILE *f, const char *dir)
     *c1 = *c2 = '\0';
     double sec = strtod(c1 + 1, NULL);
     long calls = strtol(c2 + 1, NULL, 10);
-    if (strcmp(line, "wall") == 0) wall = sec;
+    if (strcmp(line, REPORT_LOOP_TIMER) == 0) wall = sec;
     fputs("<tr><td>", f);
     html_text(f, line);
-    fprintf(f, "</td><td>%.3f</td><td>%.1f %%</td><td>%ld</td></tr>\n", sec,
-            wall > 0 ? 100 * sec / wall : 0.0, calls);
+    fprintf(f, "</td><td>%.3f</td><td>", sec);
+    /* a share of the time loop only for what ran inside it */
+    if (wall > 0 && sec <= wall) fprintf(f, "%.1f %%", 100 * sec / wall);
+    fprintf(f, "</td><td>%ld</td></tr>\n", calls);
   }
   fputs("</table>\n", f);
   fclose(t);

@@ -66,7 +66,7 @@ is_png probe.png || fail "probe.png is not a PNG"
 grep -q 'src="data:image/png;base64,' demo/report.html || fail "report has no embedded image"
 grep -q 'probe-centre.csv' demo/report.html || fail "report has no probe figure"
 grep -q 'decay_u' demo/report.html || fail "report has no field figure"
-grep -q '<h2>Timers</h2>' demo/report.html && grep -q '<td>wall</td>' demo/report.html ||
+grep -q '<h2>Timers</h2>' demo/report.html && grep -q '<td>time loop</td>' demo/report.html ||
   fail "report has no timer table"
 grep -q 'src="[^d]' demo/report.html && fail "report refers to an external file"
 "$breach" plot --help | grep -q -- "--contour" || fail "plot --help"

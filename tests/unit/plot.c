@@ -235,6 +235,25 @@ static void test_chart(breach_ctx *ctx, const char *dir)
                                       0, 0, &s), BREACH_ERR_INPUT, "no column 'c'");
   T_ERR(ctx, breach_plot_series_chart(ctx, NULL, dir, "nope", NULL, NULL, NULL,
                                       0, 0, &s), BREACH_ERR_IO, "series-nope.csv");
+  /* a line probe of three points sampled twice: a profile at a time */
+  t_write_file(dir, "probe-floor.csv",
+               "t,point,x,y,f\n0,0,0,0,1\n0,1,0.5,0,2\n0,2,1,0,3\n"
+               "1,0,0,0,2\n1,1,0.5,0,3\n1,2,1,0,4\n");
+  T_OK(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
+                                    true, 0.9, NULL, 0, 0, &s));
+  if (s) cairo_surface_destroy(s);
+  T_OK(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", "t", "f", 2,
+                                    false, 0, NULL, 0, 0, &s));
+  if (s) cairo_surface_destroy(s);
+  T_ERR(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
+                                     true, 7.0, NULL, 0, 0, &s),
+        BREACH_ERR_INPUT, "--time 7 s is outside the samples");
+  T_ERR(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", "t", NULL, 5,
+                                     false, 0, NULL, 0, 0, &s),
+        BREACH_ERR_INPUT, "--point 5");
+  T_ERR(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", "w", NULL, -1,
+                                     false, 0, NULL, 0, 0, &s),
+        BREACH_ERR_INPUT, "against t, s");
   t_write_file(dir, "series-bad.csv", "t,a\n0,1\n1,x\n");
   T_ERR(ctx, breach_plot_series_chart(ctx, NULL, dir, "bad", NULL, NULL, NULL,
                                       0, 0, &s), BREACH_ERR_INPUT, "series-bad.csv:3:");
