@@ -149,7 +149,7 @@ static int solve(breach_ctx *ctx, const struct breach_instance *law, int n,
     converged = du <= NEWTON_REL_TOL * umax;
   }
   if (!rc) {
-    T_CHECK_MSG(converged, "m-law on %d cells: Newton did not converge in %d "
+    T_CHECK_MSG(converged, "bingham on %d cells: Newton did not converge in %d "
                 "iterations", n, res->iterations);
     gradients(n, dy, u, s);
     for (size_t f = 0; f < nf; f++) rate[f] = fabs(s[f]);
