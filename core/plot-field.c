@@ -11,6 +11,10 @@
 
 /* [px] default width of the drawing area: fits a report column. */
 #define AREA_W_DEFAULT 800
+/* [px] a drawing lower than AREA_H_MIN at the default width is widened, up
+ * to AREA_W_WIDE. */
+#define AREA_H_MIN 160.0
+#define AREA_W_WIDE 1600.0
 /* [px] tallest drawing area: a tall domain shrinks to this height. */
 #define AREA_H_MAX 700.0
 /* [px] margins: room for the y labels, the title, the x labels. */
@@ -23,6 +27,8 @@
 #define BAR_W 22.0
 #define BAR_LABELS 92.0
 #define BAR_MIN_H 180.0
+/* [px] room below the colour bar for the arrow key. */
+#define BAR_BOTTOM 44.0
 /* Most ticks on an axis or the colour bar. */
 #define TICKS_MAX 8
 /* [px] font sizes: title, tick labels. */
@@ -32,6 +38,8 @@
  * interpolated linearly inside a patch, so a patch should span less than
  * one of the map's control intervals (eight for viridis). */
 #define SUBDIV_PER_MAP 24.0
+/* [px] smallest sub-triangle edge worth drawing. */
+#define SUBDIV_MIN_PX 3.0
 /* Most subdivisions of an element edge (a patch count bound). */
 #define SUBDIV_MAX 16
 /* Colour bar gradient stops: finer than the control points. */
@@ -128,6 +136,8 @@ static void layout(const struct breach_mesh *m, int width,
   if (!(dx > 0)) dx = dy > 0 ? dy : 1;
   if (!(dy > 0)) dy = dx;
   double w = width > 0 ? width : AREA_W_DEFAULT;
+  /* a long flume gets a wider default drawing rather than a sliver */
+  if (width <= 0 && dy * w / dx < AREA_H_MIN) w = fmin(AREA_W_WIDE, AREA_H_MIN * dx / dy);
   fr->scale = w / dx;
   if (dy * fr->scale > AREA_H_MAX) fr->scale = AREA_H_MAX / dy;
   fr->x0 = lo[0];
@@ -141,7 +151,7 @@ static void layout(const struct breach_mesh *m, int width,
   fr->bar_x = fr->left + fr->area_w + BAR_GAP;
   fr->bar_y = fr->top;
   *img_w = (int)ceil(fr->bar_x + BAR_W + BAR_LABELS);
-  *img_h = (int)ceil(fr->top + fr->bar_h + MARGIN_BOTTOM);
+  *img_h = (int)ceil(fr->top + fmax(fr->area_h + MARGIN_BOTTOM, fr->bar_h + BAR_BOTTOM));
 }
 
 static void corner(cairo_pattern_t *p, int k, const struct breach_field_frame *fr,
@@ -160,6 +170,12 @@ static void shade_triangle(cairo_pattern_t *p, const struct breach_field_frame *
 {
   double span = fmax(s[0], fmax(s[1], s[2])) - fmin(s[0], fmin(s[1], s[2]));
   int n = isfinite(span) ? (int)ceil(span * SUBDIV_PER_MAP) : 1;
+  /* sub-triangles smaller than a few pixels show nothing more */
+  double edge = 0;
+  for (int k = 0; k < 3; k++)
+    edge = fmax(edge, hypot(q[(k + 1) % 3][0] - q[k][0], q[(k + 1) % 3][1] - q[k][1]));
+  int by_size = (int)ceil(edge / SUBDIV_MIN_PX);
+  if (n > by_size) n = by_size;
   if (n < 1) n = 1;
   if (n > SUBDIV_MAX) n = SUBDIV_MAX;
   for (int i = 0; i < n; i++)
