@@ -343,9 +343,9 @@ static void check_yield_limit(breach_ctx *ctx, const char *law,
     double dev = fabs(eval1(ctx, m.inst, rate, p) * rate - mu_s * rate -
                       tau_y) / tau_y;
     printf(" m %g: %.1e;", ms[i], dev);
-    T_CHECK_MSG(dev < prev || dev <= YIELD_LIMIT_REL_TOL, "%s: the deviation from the yield "
-                "stress grows from %g to %g at m = %g s", law, prev, dev,
-                ms[i]);
+    T_CHECK_MSG(dev < prev || dev <= YIELD_LIMIT_REL_TOL, "%s: the deviation "
+                "from the yield stress grows from %g to %g at m = %g s", law,
+                prev, dev, ms[i]);
     prev = dev;
     unmake_law(&m);
   }

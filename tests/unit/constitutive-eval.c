@@ -156,8 +156,8 @@ int main(void)
   struct breach_instance lawd = law;
   lawd.plugin = &with_derivatives_plugin;
   dp[4] = 7;
-  T_OK(ctx, breach_constitutive_eval(
-                &lawd, &in, &(struct breach_constitutive_result){mu, dr, NULL}));
+  struct breach_constitutive_result no_dp = {mu, dr, NULL};
+  T_OK(ctx, breach_constitutive_eval(&lawd, &in, &no_dp));
   T_CHECK(dr[4] == -1.0 && dp[4] == 7);
 
   state.mode = MODE_NAN;
