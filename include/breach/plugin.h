@@ -340,7 +340,9 @@ struct breach_resistance_result {
 
 /* Evaluate a resistance-law instance over a batch, with the kernel's
  * fallbacks for optional methods.  Checks the results are finite and
- * non-negative and names the first bad point otherwise. */
+ * non-negative and names the first bad point otherwise.  Uses the
+ * context's scratch memory: call it once per batch from one thread, not
+ * inside a parallel region. */
 BREACH_EXPORT int breach_resistance_eval(const struct breach_instance *law,
                                          const struct breach_resistance_batch *in,
                                          const struct breach_resistance_result *out);
@@ -384,7 +386,8 @@ struct breach_constitutive_result {
 
 /* Evaluate a constitutive-law instance over a batch with the kernel's
  * fallbacks; checks inputs (rate >= 0, finite) and outputs (viscosity
- * finite and > 0) and names the first bad point. */
+ * finite and > 0) and names the first bad point.  Uses the context's
+ * scratch memory: one batch at a time, not inside a parallel region. */
 BREACH_EXPORT int
 breach_constitutive_eval(const struct breach_instance *law,
                          const struct breach_constitutive_batch *in,
