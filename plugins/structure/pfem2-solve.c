@@ -52,81 +52,195 @@ static double det4(const double *r0, const double *r1, const double *r2,
   return det;
 }
 
-/* Add the sub-simplex with barycentric vertices B (nv rows of nv) to the
- * volume and shape-function integrals: a sub-simplex of an element of volume
- * V has volume V |det B|, and int N_a is its volume times the mean of N_a
- * over its vertices. */
-static double add_simplex(int nv, double V, const double (*B)[PFEM2_MAX_NV],
-                          double *I)
+/* [1] a cut point closer to a node than this fraction of its edge is moved
+ * to this distance, so that no sub-simplex degenerates. */
+#define CUT_MIN_FRACTION 1e-3
+/* [1] sub-simplices smaller than this fraction of the element carry no
+ * integral (their barycentric matrix is singular to rounding). */
+#define SUB_MIN_VOLUME 1e-12
+
+/* Solve the n x n system B^T c = r (rows of B are barycentric vertex
+ * coordinates: a linear function with values r at the vertices is
+ * sum_k c_k lambda_k); false when singular. */
+static bool solve_bary(int n, const double (*B)[PFEM2_MAX_NV], const double *r,
+                       double *c)
+{
+  double M[PFEM2_MAX_NV][PFEM2_MAX_NV + 1];
+  for (int i = 0; i < n; i++) {
+    for (int k = 0; k < n; k++) M[i][k] = B[i][k];
+    M[i][n] = r[i];
+  }
+  for (int k = 0; k < n; k++) {
+    int piv = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(M[i][k]) > fabs(M[piv][k])) piv = i;
+    if (fabs(M[piv][k]) < 1e-14) return false;
+    for (int j = 0; j <= n; j++) {
+      double t = M[k][j];
+      M[k][j] = M[piv][j];
+      M[piv][j] = t;
+    }
+    for (int i = k + 1; i < n; i++) {
+      double q = M[i][k] / M[k][k];
+      for (int j = k; j <= n; j++) M[i][j] -= q * M[k][j];
+    }
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = M[i][n];
+    for (int j = i + 1; j < n; j++) v -= M[i][j] * c[j];
+    c[i] = v / M[i][i];
+  }
+  return true;
+}
+
+/* Append the sub-simplex with barycentric vertices B (all on one side of
+ * the interface) of the given phase to *cut: its volume V |det B|, int N_a
+ * (volume times the mean of N_a at its vertices), and the integral and
+ * constant gradient of the enrichment N_E = |psi| - sum_k N_k |phi_k|,
+ * psi = sum_k N_k phi_k the P1 phase (linear on each side, so its vertex
+ * values determine it). */
+static void add_sub(struct pfem2_cut *cut, int nv, int dim, double V,
+                    const double *grad, const double (*B)[PFEM2_MAX_NV],
+                    const double *ph, int phase)
 {
   double vol = V * fabs(nv == 3 ? det3(B[0], B[1], B[2])
                                 : det4(B[0], B[1], B[2], B[3]));
+  if (vol <= SUB_MIN_VOLUME * V) return;
+  int k = cut->n++;
+  double r[PFEM2_MAX_NV], c[PFEM2_MAX_NV], sum = 0;
+  cut->phase[k] = phase;
+  cut->vol[k] = vol;
   for (int a = 0; a < nv; a++) {
     double mean = 0;
-    for (int k = 0; k < nv; k++) mean += B[k][a];
-    I[a] += vol * mean / nv;
+    for (int v = 0; v < nv; v++) mean += B[v][a];
+    cut->I[k][a] = vol * mean / nv;
   }
-  return vol;
+  for (int v = 0; v < nv; v++) {
+    double psi = 0, absum = 0;
+    for (int a = 0; a < nv; a++) {
+      psi += B[v][a] * ph[a];
+      absum += B[v][a] * fabs(ph[a]);
+    }
+    r[v] = fabs(psi) - absum;
+    sum += r[v];
+  }
+  cut->IE[k] = vol * sum / nv;
+  for (int d = 0; d < dim; d++) cut->gE[k][d] = 0;
+  if (solve_bary(nv, B, r, c))
+    for (int a = 0; a < nv; a++)
+      for (int d = 0; d < dim; d++) cut->gE[k][d] += c[a] * grad[a * dim + d];
 }
 
 /* Barycentric coordinates of the zero of the phase on edge (i, j). */
 static void cut_point(int nv, const double *ph, int i, int j, double *b)
 {
   double t = ph[i] / (ph[i] - ph[j]);
+  t = fmin(fmax(t, CUT_MIN_FRACTION), 1.0 - CUT_MIN_FRACTION);
   for (int k = 0; k < nv; k++) b[k] = 0;
   b[i] = 1.0 - t;
   b[j] = t;
 }
 
+static void vertex(int nv, int k, double *b)
+{
+  for (int j = 0; j < nv; j++) b[j] = j == k ? 1.0 : 0.0;
+}
+
+/* Sub-simplices of a prism given by its 6 vertices (end triangles 0 1 2
+ * and 3 4 5, lateral edges i -- i + 3): three tetrahedra. */
+static void add_prism(struct pfem2_cut *cut, int dim, double V,
+                      const double *grad, const double (*P)[PFEM2_MAX_NV],
+                      const double *ph, int phase)
+{
+  static const int tets[3][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
+  double B[PFEM2_MAX_NV][PFEM2_MAX_NV];
+  for (int t = 0; t < 3; t++) {
+    for (int r = 0; r < 4; r++) memcpy(B[r], P[tets[t][r]], sizeof B[r]);
+    add_sub(cut, 4, dim, V, grad, (const double (*)[PFEM2_MAX_NV])B, ph, phase);
+  }
+}
+
+void pfem2_cut_element(const struct breach_mesh *m, breach_idx e,
+                       const double *phase, struct pfem2_cut *cut)
+{
+  const int dim = m->dim, nv = dim + 1;
+  const breach_idx *c = elem_nodes(m, e);
+  double grad[PFEM2_MAX_NV * 3], ph[PFEM2_MAX_NV];
+  const double V = pfem2_gradients(m, e, grad);
+  int side[2][PFEM2_MAX_NV], ns[2] = {0, 0};
+  for (int k = 0; k < nv; k++) {
+    ph[k] = phase[c[k]];
+    int sd = ph[k] < 0 ? PFEM2_ROCK : PFEM2_AIR;
+    side[sd][ns[sd]++] = k;
+  }
+  cut->n = 0;
+  cut->cut = ns[0] > 0 && ns[1] > 0;
+  cut->vol_rock = 0;
+  for (int a = 0; a < nv; a++) cut->I_rock[a] = 0;
+  if (!cut->cut) {
+    int sd = ns[0] ? PFEM2_ROCK : PFEM2_AIR;
+    cut->n = 1;
+    cut->phase[0] = sd;
+    cut->vol[0] = V;
+    cut->IE[0] = 0;
+    for (int a = 0; a < nv; a++) cut->I[0][a] = V / nv;
+    for (int d = 0; d < dim; d++) cut->gE[0][d] = 0;
+  } else if (ns[0] == 1 || ns[1] == 1) {
+    /* one vertex alone on its side: a simplex of the vertex and the cut
+     * points on its edges; the rest is a quadrilateral (2D: two triangles)
+     * or a prism (3D: three tetrahedra) */
+    int lone_side = ns[0] == 1 ? PFEM2_ROCK : PFEM2_AIR, lone = side[lone_side][0];
+    const int *other = side[1 - lone_side];
+    double B[PFEM2_MAX_NV][PFEM2_MAX_NV], P[6][PFEM2_MAX_NV];
+    vertex(nv, lone, B[0]);
+    for (int j = 0; j < dim; j++) cut_point(nv, ph, lone, other[j], B[1 + j]);
+    add_sub(cut, nv, dim, V, grad, (const double (*)[PFEM2_MAX_NV])B, ph, lone_side);
+    if (dim == 2) {
+      /* quadrilateral j1 j2 p2 p1 as triangles (j1, j2, p2), (j1, p2, p1) */
+      double T[PFEM2_MAX_NV][PFEM2_MAX_NV];
+      vertex(nv, other[0], T[0]);
+      vertex(nv, other[1], T[1]);
+      memcpy(T[2], B[2], sizeof T[2]);
+      add_sub(cut, nv, dim, V, grad, (const double (*)[PFEM2_MAX_NV])T, ph, 1 - lone_side);
+      memcpy(T[1], B[2], sizeof T[1]);
+      memcpy(T[2], B[1], sizeof T[2]);
+      add_sub(cut, nv, dim, V, grad, (const double (*)[PFEM2_MAX_NV])T, ph, 1 - lone_side);
+    } else {
+      for (int j = 0; j < 3; j++) {
+        memcpy(P[j], B[1 + j], sizeof P[j]);
+        vertex(nv, other[j], P[3 + j]);
+      }
+      add_prism(cut, dim, V, grad, (const double (*)[PFEM2_MAX_NV])P, ph, 1 - lone_side);
+    }
+  } else {
+    /* tetrahedron with two vertices on each side: each side is a prism,
+     * (a, p_ac, p_ad | b, p_bc, p_bd) for rock vertices a, b and air c, d */
+    for (int sd = 0; sd < 2; sd++) {
+      const int *mine = side[sd], *theirs = side[1 - sd];
+      double P[6][PFEM2_MAX_NV];
+      vertex(nv, mine[0], P[0]);
+      cut_point(nv, ph, mine[0], theirs[0], P[1]);
+      cut_point(nv, ph, mine[0], theirs[1], P[2]);
+      vertex(nv, mine[1], P[3]);
+      cut_point(nv, ph, mine[1], theirs[0], P[4]);
+      cut_point(nv, ph, mine[1], theirs[1], P[5]);
+      add_prism(cut, dim, V, grad, (const double (*)[PFEM2_MAX_NV])P, ph, sd);
+    }
+  }
+  for (int k = 0; k < cut->n; k++) {
+    if (cut->phase[k] != PFEM2_ROCK) continue;
+    cut->vol_rock += cut->vol[k];
+    for (int a = 0; a < nv; a++) cut->I_rock[a] += cut->I[k][a];
+  }
+}
+
 double pfem2_rock_part(const struct breach_mesh *m, breach_idx e,
                        const double *phase, double *I)
 {
-  const int nv = m->dim + 1;
-  const breach_idx *c = elem_nodes(m, e);
-  const double V = m->elem_volume[e];
-  double ph[PFEM2_MAX_NV];
-  int rock[PFEM2_MAX_NV], air[PFEM2_MAX_NV], nr = 0, na = 0;
-  for (int k = 0; k < nv; k++) {
-    ph[k] = phase[c[k]];
-    if (ph[k] < 0) rock[nr++] = k;
-    else air[na++] = k;
-  }
-  for (int a = 0; a < nv; a++) I[a] = nr == nv ? V / nv : 0.0;
-  if (nr == nv) return V;
-  if (nr == 0) return 0.0;
-  double B[PFEM2_MAX_NV][PFEM2_MAX_NV];
-  if (nr == 1 || na == 1) {
-    /* one vertex alone on its side: that side is a simplex of the vertex
-     * and the cut points on its edges */
-    int lone = nr == 1 ? rock[0] : air[0];
-    for (int k = 0; k < nv; k++) B[0][k] = k == lone ? 1.0 : 0.0;
-    for (int j = 0, r = 1; j < nv; j++)
-      if (j != lone) cut_point(nv, ph, lone, j, B[r++]);
-    double sub = add_simplex(nv, V, (const double (*)[PFEM2_MAX_NV])B, I);
-    if (nr == 1) return sub;
-    for (int a = 0; a < nv; a++) I[a] = V / nv - I[a];
-    return V - sub;
-  }
-  /* tetrahedron with two vertices on each side: the rockfill part is a
-   * prism with end triangles (a, p_ac, p_ad) and (b, p_bc, p_bd), split
-   * into three tetrahedra */
-  double P[6][PFEM2_MAX_NV];
-  int a = rock[0], b = rock[1];
-  for (int k = 0; k < nv; k++) {
-    P[0][k] = k == a ? 1.0 : 0.0;
-    P[3][k] = k == b ? 1.0 : 0.0;
-  }
-  cut_point(nv, ph, a, air[0], P[1]);
-  cut_point(nv, ph, a, air[1], P[2]);
-  cut_point(nv, ph, b, air[0], P[4]);
-  cut_point(nv, ph, b, air[1], P[5]);
-  static const int tets[3][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
-  double vol = 0;
-  for (int t = 0; t < 3; t++) {
-    for (int r = 0; r < 4; r++) memcpy(B[r], P[tets[t][r]], sizeof B[r]);
-    vol += add_simplex(nv, V, (const double (*)[PFEM2_MAX_NV])B, I);
-  }
-  return vol;
+  struct pfem2_cut cut;
+  pfem2_cut_element(m, e, phase, &cut);
+  memcpy(I, cut.I_rock, (size_t)(m->dim + 1) * sizeof *I);
+  return cut.vol_rock;
 }
 
 double pfem2_rock_volume(const struct pfem2 *s, const double *phase)
@@ -260,7 +374,8 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->law_pressure = calloc((size_t)m->n_elems, sizeof *s->law_pressure);
   s->law_mu = calloc((size_t)m->n_elems, sizeof *s->law_mu);
   s->node_weight = calloc((size_t)m->n_nodes, sizeof *s->node_weight);
-  BREACH_CHECK(s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
+  s->elem_penr = calloc((size_t)m->n_elems, sizeof *s->elem_penr);
+  BREACH_CHECK(s->elem_penr && s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
                s->slip_nn && s->diag_pos && s->elem_mu && s->law_elems &&
                s->law_rate && s->law_pressure && s->law_mu && s->node_weight,
                s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
@@ -310,6 +425,7 @@ void pfem2_solve_destroy(struct pfem2 *s)
   free(s->law_pressure);
   free(s->law_mu);
   free(s->node_weight);
+  free(s->elem_penr);
 }
 
 /* ---- nonlinear step ---- */
@@ -327,8 +443,10 @@ static int update_viscosity(struct pfem2 *s, const double *phase)
     const breach_idx *c = elem_nodes(m, e);
     bool rock = false;
     for (int k = 0; k < nv; k++) rock = rock || phase[c[k]] < 0;
-    s->elem_mu[e] = s->viscosity[PFEM2_ROCK];
-    if (!rock || !s->law) continue;
+    if (!rock || !s->law) {
+      s->elem_mu[e] = s->viscosity[PFEM2_ROCK];
+      continue;
+    }
     double grad[PFEM2_MAX_NV * 3], G[3][3] = {{0}};
     pfem2_gradients(m, e, grad);
     double p = 0, p_w = 0;
@@ -355,7 +473,13 @@ static int update_viscosity(struct pfem2 *s, const double *phase)
     .n = n, .strain_rate = s->law_rate, .pressure = s->law_pressure};
   const struct breach_constitutive_result out = {.viscosity = s->law_mu};
   BREACH_CALL(breach_constitutive_eval(s->law, &in, &out));
-  for (size_t k = 0; k < n; k++) s->elem_mu[s->law_elems[k]] = s->law_mu[k];
+  /* relaxed in log space from the last iterate (or step): the viscosity
+   * spans orders of magnitude between rigid and yielded states */
+  const double w = s->relaxation;
+  for (size_t k = 0; k < n; k++) {
+    double *mu = &s->elem_mu[s->law_elems[k]];
+    *mu = *mu > 0 ? exp((1.0 - w) * log(*mu) + w * log(s->law_mu[k])) : s->law_mu[k];
+  }
   return BREACH_OK;
 }
 
@@ -364,44 +488,65 @@ static inline double tau_of(double dt, double mu, double rho, double h)
   return 1.0 / (1.0 / dt + 4.0 * mu / (rho * h * h));
 }
 
-/* Element matrix Ke (m x m, m = nv (dim + 1)) and vector fe. */
+/* The enrichment's row of a cut element's system (symmetric: also its
+ * column), its diagonal entry and right-hand side. */
+struct enrichment {
+  bool on;
+  double row[PFEM2_MAX_NV * 4];
+  double kEE, fE;
+};
+
+/* Element matrix Ke (m x m, m = nv (dim + 1)) and vector fe, with the
+ * enrichment of a cut element condensed out (its row in *enr). */
 static void element_system(const struct pfem2 *s, breach_idx e, double dt,
                            const double *phase, const double *pi,
-                           const double *fext, double *Ke, double *fe)
+                           const double *fext, double *Ke, double *fe,
+                           struct enrichment *enr)
 {
   const struct breach_mesh *m = s->mesh;
   const int dim = s->dim, nv = s->nv, B = dim + 1, M = nv * B;
   const breach_idx *c = elem_nodes(m, e);
-  double grad[PFEM2_MAX_NV * 3], Ir[PFEM2_MAX_NV], Ia[PFEM2_MAX_NV];
+  double grad[PFEM2_MAX_NV * 3];
+  struct pfem2_cut cut;
   const double V = pfem2_gradients(m, e, grad);
-  const double Vr = pfem2_rock_part(m, e, phase, Ir), Va = fmax(V - Vr, 0.0);
-  for (int a = 0; a < nv; a++) Ia[a] = fmax(V / nv - Ir[a], 0.0);
-  const double rr = s->density[PFEM2_ROCK], ra = s->density[PFEM2_AIR];
-  const double mur = s->elem_mu[e], mua = s->viscosity[PFEM2_AIR];
+  pfem2_cut_element(m, e, phase, &cut);
+  const double mu[2] = {s->elem_mu[e], s->viscosity[PFEM2_AIR]};
   const double h = m->elem_hmin[e];
-  const double tr = tau_of(dt, mur, rr, h), ta = tau_of(dt, mua, ra, h);
-  const double muV = mur * Vr + mua * Va;
-  const double cstab = tr / rr * Vr + ta / ra * Va;
-  double fbar[3] = {0, 0, 0}, pibar[3] = {0, 0, 0}, sforce[3];
+  double tau[2];
+  for (int k = 0; k < 2; k++) tau[k] = tau_of(dt, mu[k], s->density[k], h);
+  double fbar[3] = {0, 0, 0}, pibar[3] = {0, 0, 0};
   for (int k = 0; k < nv; k++)
     for (int d = 0; d < dim; d++) {
       if (fext) fbar[d] += fext[(size_t)c[k] * (size_t)dim + (size_t)d] / nv;
       pibar[d] += pi[(size_t)c[k] * (size_t)dim + (size_t)d] / nv;
     }
-  for (int d = 0; d < dim; d++)
-    sforce[d] = (tr * Vr + ta * Va) * s->gravity[d] + tr * Vr * fbar[d] / rr +
-                cstab * pibar[d];
+  /* per part: tau/rho V, and the force tau V b + tau/rho V pi the
+   * stabilisation moves to the right-hand side */
+  double muV = 0, cstab = 0, sforce[3] = {0, 0, 0}, mass[PFEM2_MAX_NV] = {0};
+  double sf[6][3], cs[6];
+  for (int k = 0; k < cut.n; k++) {
+    const int ph = cut.phase[k];
+    const double rho = s->density[ph], vol = cut.vol[k];
+    muV += mu[ph] * vol;
+    cs[k] = tau[ph] / rho * vol;
+    cstab += cs[k];
+    for (int d = 0; d < dim; d++) {
+      double b = s->gravity[d] + (ph == PFEM2_ROCK ? fbar[d] / rho : 0.0);
+      sf[k][d] = tau[ph] * vol * b + cs[k] * pibar[d];
+      sforce[d] += sf[k][d];
+    }
+    for (int a = 0; a < nv; a++) mass[a] += rho * cut.I[k][a];
+  }
   memset(Ke, 0, (size_t)(M * M) * sizeof *Ke);
   memset(fe, 0, (size_t)M * sizeof *fe);
   for (int a = 0; a < nv; a++) {
     const double *ga = grad + a * dim;
-    const double mass = rr * Ir[a] + ra * Ia[a];
     const double *ut = s->node_vel + (size_t)c[a] * (size_t)dim;
     for (int i = 0; i < dim; i++) {
       int r = a * B + i;
-      Ke[r * M + r] += mass / dt;
-      fe[r] += mass / dt * ut[i] + mass * s->gravity[i];
-      if (fext) fe[r] += Ir[a] * fext[(size_t)c[a] * (size_t)dim + (size_t)i];
+      Ke[r * M + r] += mass[a] / dt;
+      fe[r] += mass[a] / dt * ut[i] + mass[a] * s->gravity[i];
+      if (fext) fe[r] += cut.I_rock[a] * fext[(size_t)c[a] * (size_t)dim + (size_t)i];
     }
     double gs = 0;
     for (int d = 0; d < dim; d++) gs += ga[d] * sforce[d];
@@ -419,6 +564,38 @@ static void element_system(const struct pfem2 *s, breach_idx e, double dt,
       }
       Ke[(a * B + dim) * M + b * B + dim] = -cstab * gab;
     }
+  }
+  enr->on = cut.cut;
+  if (!cut.cut) return;
+  double IE = 0;
+  enr->kEE = 0;
+  enr->fE = 0;
+  for (int r = 0; r < M; r++) enr->row[r] = 0;
+  for (int k = 0; k < cut.n; k++) {
+    double g2 = 0, gf = 0;
+    IE += cut.IE[k];
+    for (int d = 0; d < dim; d++) {
+      g2 += cut.gE[k][d] * cut.gE[k][d];
+      gf += cut.gE[k][d] * sf[k][d];
+    }
+    enr->kEE -= cs[k] * g2;
+    enr->fE -= gf;
+    for (int a = 0; a < nv; a++) {
+      double gag = 0;
+      for (int d = 0; d < dim; d++) gag += grad[a * dim + d] * cut.gE[k][d];
+      enr->row[a * B + dim] -= cs[k] * gag;
+    }
+  }
+  for (int a = 0; a < nv; a++)
+    for (int i = 0; i < dim; i++) enr->row[a * B + i] = -grad[a * dim + i] * IE;
+  if (!(enr->kEE < 0)) {
+    enr->on = false;
+    return;
+  }
+  /* static condensation: p_E = (f_E - row . x) / k_EE */
+  for (int r = 0; r < M; r++) {
+    fe[r] -= enr->row[r] * enr->fE / enr->kEE;
+    for (int q = 0; q < M; q++) Ke[r * M + q] -= enr->row[r] * enr->row[q] / enr->kEE;
   }
 }
 
@@ -439,20 +616,20 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
                               const double *fext)
 {
   const struct breach_mesh *m = s->mesh;
-  const int dim = s->dim, nv = s->nv, B = dim + 1, M = nv * B;
+  const int dim = s->dim, nv = s->nv, B = dim + 1;
   const double *pi = breach_field_data(s->f_residual, 0);
   double Ke[(PFEM2_MAX_NV * 4) * (PFEM2_MAX_NV * 4)], fe[PFEM2_MAX_NV * 4];
+  struct enrichment enr;
   breach_timer_start(s->t_assemble);
   breach_csr_zero(s->A);
   memset(s->rhs, 0, (size_t)m->n_nodes * (size_t)B * sizeof *s->rhs);
   for (breach_idx e = 0; e < m->n_elems; e++) {
-    element_system(s, e, dt, phase, pi, fext, Ke, fe);
+    element_system(s, e, dt, phase, pi, fext, Ke, fe, &enr);
     breach_csr_scatter(s->A, s->map, e, Ke);
     const breach_idx *c = elem_nodes(m, e);
     for (int a = 0; a < nv; a++)
       for (int k = 0; k < B; k++) s->rhs[(size_t)c[a] * (size_t)B + (size_t)k] += fe[a * B + k];
   }
-  (void)M;
   for (breach_idx n = 0; n < m->n_nodes; n++) {
     const double *nn = s->slip_nn + (size_t)n * (size_t)(dim * dim);
     const breach_idx *pos = s->diag_pos + (size_t)n * (size_t)(dim * dim);
@@ -472,6 +649,34 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
   if (!rc) rc = breach_solver_solve(s->solver, s->rhs, s->rhs);
   breach_timer_stop(s->t_solve);
   return rc;
+}
+
+/* The condensed enrichment value of every cut element, for the pressure
+ * gradient of the residual projection. */
+static void recover_enrichment(struct pfem2 *s, double dt, const double *phase,
+                               const double *fext)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int B = s->dim + 1, M = s->nv * B;
+  const double *pi = breach_field_data(s->f_residual, 0);
+#pragma omp parallel for schedule(static)
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    double Ke[(PFEM2_MAX_NV * 4) * (PFEM2_MAX_NV * 4)], fe[PFEM2_MAX_NV * 4];
+    struct enrichment enr;
+    s->elem_penr[e] = 0;
+    const breach_idx *c = elem_nodes(m, e);
+    bool rock = false, air = false;
+    for (int k = 0; k < s->nv; k++) {
+      rock = rock || phase[c[k]] < 0;
+      air = air || phase[c[k]] >= 0;
+    }
+    if (!rock || !air) continue;
+    element_system(s, e, dt, phase, pi, fext, Ke, fe, &enr);
+    if (!enr.on) continue;
+    double rx = 0;
+    for (int a = 0; a < M; a++) rx += enr.row[a] * s->sol[(size_t)c[a / B] * (size_t)B + (size_t)(a % B)];
+    s->elem_penr[e] = (enr.fE - rx) / enr.kEE;
+  }
 }
 
 int pfem2_solve_step(struct pfem2 *s, double t, double dt)
@@ -513,6 +718,9 @@ int pfem2_solve_step(struct pfem2 *s, double t, double dt)
       }
     }
     s->change = fmax(du / us, dp / ps);
+    breach_log(s->ctx, BREACH_LOG_DEBUG, s->env->name, "t = %g s, iteration "
+               "%d: change of velocity %.3g, of pressure %.3g", t, it, du / us,
+               dp / ps);
     BREACH_CHECK(isfinite(s->change), s->ctx, BREACH_ERR_NONFINITE, "%s: the "
                  "implicit step produced a non-finite solution at t = %g s",
                  s->env->name, t);
@@ -537,10 +745,11 @@ int pfem2_solve_step(struct pfem2 *s, double t, double dt)
     for (int d = 0; d < dim; d++) u[n * (size_t)dim + (size_t)d] = s->sol[n * B + (size_t)d];
     p[n] = s->sol[n * B + (size_t)dim];
   }
+  recover_enrichment(s, dt, phase, fext);
   return BREACH_OK;
 }
 
-void pfem2_solve_project_residual(struct pfem2 *s)
+void pfem2_solve_project_residual(struct pfem2 *s, double dt)
 {
   const struct breach_mesh *m = s->mesh;
   const int dim = s->dim, nv = s->nv;
@@ -550,14 +759,15 @@ void pfem2_solve_project_residual(struct pfem2 *s)
   const double *gp = s->f_pw_gradient ? breach_field_data(s->f_pw_gradient, 0) : NULL;
   double *pi = breach_field_data(s->f_residual, 0);
   double *acc = s->elem_acc;
-  const int stride = nv * dim;
+  const int stride = nv * (dim + 1);
 #pragma omp parallel for schedule(static)
   for (breach_idx e = 0; e < m->n_elems; e++) {
     const breach_idx *c = elem_nodes(m, e);
-    double grad[PFEM2_MAX_NV * 3], Ir[PFEM2_MAX_NV], gradp[3] = {0, 0, 0};
-    double fbar[3] = {0, 0, 0};
-    const double V = pfem2_gradients(m, e, grad);
-    pfem2_rock_part(m, e, phase, Ir);
+    double grad[PFEM2_MAX_NV * 3], gradp[3] = {0, 0, 0}, fbar[3] = {0, 0, 0};
+    struct pfem2_cut cut;
+    pfem2_gradients(m, e, grad);
+    pfem2_cut_element(m, e, phase, &cut);
+    const double mu[2] = {s->elem_mu[e], s->viscosity[PFEM2_AIR]};
     for (int k = 0; k < nv; k++)
       for (int d = 0; d < dim; d++) {
         size_t i = (size_t)c[k] * (size_t)dim + (size_t)d;
@@ -565,26 +775,31 @@ void pfem2_solve_project_residual(struct pfem2 *s)
         fbar[d] += ((drag ? drag[i] : 0.0) - (gp ? gp[i] : 0.0)) / nv;
       }
     double *a = acc + (size_t)e * (size_t)stride;
-    for (int k = 0; k < nv; k++) {
-      double Ia = fmax(V / nv - Ir[k], 0.0);
+    memset(a, 0, (size_t)stride * sizeof *a);
+    for (int q = 0; q < cut.n; q++) {
+      const int ph = cut.phase[q];
+      const double rho = s->density[ph];
+      const double w = tau_of(dt, mu[ph], rho, m->elem_hmin[e]) / rho;
+      for (int k = 0; k < nv; k++) a[k * (dim + 1) + dim] += w * cut.I[q][k];
       for (int d = 0; d < dim; d++) {
-        double rock = gradp[d] - s->density[PFEM2_ROCK] * s->gravity[d] - fbar[d];
-        double air = gradp[d] - s->density[PFEM2_AIR] * s->gravity[d];
-        a[k * dim + d] = Ir[k] * rock + Ia * air;
+        double r = gradp[d] + s->elem_penr[e] * cut.gE[q][d] -
+                   rho * s->gravity[d] - (ph == PFEM2_ROCK ? fbar[d] : 0.0);
+        for (int k = 0; k < nv; k++) a[k * (dim + 1) + d] += w * cut.I[q][k] * r;
       }
     }
   }
 #pragma omp parallel for schedule(static)
   for (breach_idx n = 0; n < m->n_nodes; n++) {
-    double sum[3] = {0, 0, 0};
+    double sum[4] = {0, 0, 0, 0};
     for (breach_idx k = m->n2e_ptr[n]; k < m->n2e_ptr[n + 1]; k++) {
       breach_idx e = m->n2e[k];
       const breach_idx *c = elem_nodes(m, e);
       int loc = 0;
       while (c[loc] != n) loc++;
-      for (int d = 0; d < dim; d++) sum[d] += acc[(size_t)e * (size_t)stride + (size_t)(loc * dim + d)];
+      for (int d = 0; d <= dim; d++)
+        sum[d] += acc[(size_t)e * (size_t)stride + (size_t)(loc * (dim + 1) + d)];
     }
     for (int d = 0; d < dim; d++)
-      pi[(size_t)n * (size_t)dim + (size_t)d] = sum[d] / s->node_weight[n];
+      pi[(size_t)n * (size_t)dim + (size_t)d] = sum[dim] > 0 ? sum[d] / sum[dim] : 0.0;
   }
 }

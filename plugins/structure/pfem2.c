@@ -48,6 +48,11 @@ static const struct breach_param pfem2_params[] = {
    BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
    "relative change of velocity and pressure ending the nonlinear iteration "
    "(the reference's Picard tolerance)"},
+  {"relaxation", BREACH_PARAM_DOUBLE, "1", "0.5", 0, 1,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "share of the newly evaluated apparent viscosity taken per nonlinear "
+   "iteration (geometric mean with the last one): damps the oscillation "
+   "between rigid and yielded states; 1 is plain Picard"},
   {"max_iterations", BREACH_PARAM_INT, NULL, "20", 1, 1000, 0, NULL, 0,
    "nonlinear iterations per step before the step is retried smaller"},
   {"max_failures", BREACH_PARAM_INT, NULL, "4", 1, 100, 0, NULL, 0,
@@ -179,6 +184,7 @@ static int pfem2_create(void *state, const struct breach_env *env)
   s->courant = breach_param_double(p, "courant");
   s->tolerance = breach_param_double(p, "tolerance");
   s->max_iterations = (int)breach_param_int(p, "max_iterations");
+  s->relaxation = breach_param_double(p, "relaxation");
   s->max_failures = (int)breach_param_int(p, "max_failures");
   s->pic = breach_param_double(p, "pic");
   s->reseed = breach_param_bool(p, "reseed");
@@ -315,7 +321,7 @@ static int pfem2_advance(void *state, double t, double dt)
   pfem2_particles_update(s, u, s->node_vel, phase);
   rc = pfem2_particles_rebuild(s, s->min_particles, s->refill_particles, u,
                                phase, 0.0);
-  if (!rc) pfem2_solve_project_residual(s);
+  if (!rc) pfem2_solve_project_residual(s, dt);
   s->rock_volume = pfem2_rock_volume(s, phase);
   breach_timer_stop(s->t_update);
   return rc;

@@ -61,6 +61,7 @@ struct pfem2 {
   double courant;           /* [1] particle Courant number for stable_dt */
   double tolerance;         /* [1] relative change ending the iteration */
   int max_iterations;
+  double relaxation;        /* [1] share of the new viscosity per iteration */
   int max_failures;         /* consecutive rejected steps before giving up */
   double pic;               /* [1] PIC share of the particle update */
   bool reseed;
@@ -107,6 +108,7 @@ struct pfem2 {
   breach_idx *law_elems;    /* elements holding rockfill, for the batch */
   double *law_rate, *law_pressure, *law_mu;
   double *node_weight;      /* n_nodes: lumped volume */
+  double *elem_penr;        /* n_elems: condensed pressure enrichment [Pa] */
 
   /* counters and diagnostics */
   int iterations;           /* of the last step */
@@ -177,6 +179,24 @@ void pfem2_particles_update(struct pfem2 *s, const double *u_new,
 
 /* ---- pfem2-solve.c ---- */
 
+/* An element split at the zero of the P1 phase psi into sub-simplices of
+ * one phase each (1 when uncut; at most 6), with the pressure enrichment
+ * (continuous, kinked on the interface, zero at the nodes, after
+ * Coppola-Owen and Codina) in the form |psi| - sum_k N_k |phi_k|, which
+ * holds the kink of a hydrostatic pressure across any plane interface. */
+struct pfem2_cut {
+  bool cut;
+  int n;
+  int phase[6];             /* PFEM2_ROCK or PFEM2_AIR */
+  double vol[6];            /* [m^dim] */
+  double I[6][PFEM2_MAX_NV];/* int N_a over the sub-simplex */
+  double IE[6];             /* int of the enrichment */
+  double gE[6][3];          /* gradient of the enrichment [1/m] */
+  double vol_rock;          /* [m^dim] sum over rockfill sub-simplices */
+  double I_rock[PFEM2_MAX_NV];
+};
+void pfem2_cut_element(const struct breach_mesh *m, breach_idx e,
+                       const double *phase, struct pfem2_cut *cut);
 /* Rockfill part of element e with nodal phase: volume and integrals of the
  * shape functions over it (exact for the P1 zero level).  Returns the
  * rockfill volume [m^dim]; I[a] = int_rock N_a. */
@@ -191,7 +211,10 @@ void pfem2_solve_destroy(struct pfem2 *s);
  * writes rock_velocity and rock_pressure.  BREACH_RETRY when the
  * nonlinear iteration does not converge. */
 int pfem2_solve_step(struct pfem2 *s, double t, double dt);
-/* Projected static momentum residual grad p - f for the next step. */
-void pfem2_solve_project_residual(struct pfem2 *s);
+/* Projected static momentum residual grad p - f for the next step's
+ * stabilisation, in the tau/rho-weighted inner product the stabilisation
+ * uses (so that the air's large tau/rho does not see the rockfill's
+ * residual). */
+void pfem2_solve_project_residual(struct pfem2 *s, double dt);
 
 #endif

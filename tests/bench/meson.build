@@ -22,3 +22,13 @@ test('bench/mesh',
   suite : 'bench',
   env : bench_env,
   timeout : 600)
+
+# structure: pfem2
+test('bench/pfem2',
+  executable('bench-pfem2', 'pfem2-bench.c',
+    dependencies : [test_common_dep],
+    export_dynamic : true),
+  suite : 'bench',
+  env : bench_env,
+  depends : breach_plugin_targets,
+  timeout : 3600)

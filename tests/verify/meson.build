@@ -15,6 +15,12 @@ verify_tests += {
   'bingham-poiseuille' : files('bingham-poiseuille.c'),
 }
 
+# structure: pfem2
+verify_tests += {
+  'pfem2-tank' : files('pfem2-tank.c'),
+  'pfem2-settlement' : files('pfem2-settlement.c'),
+}
+
 foreach name, src : verify_tests
   test('verify/' + name,
     executable('verify-' + name, src,

@@ -1,0 +1,99 @@
+/* pfem2 bad input: every error is one line naming the scene location or the
+ * entity, and the run stops (or the step is retried) instead of going on. */
+#include "run.h"
+#include "test.h"
+
+#include <string.h>
+
+static const char mesh_section[] =
+  "breach: 1\n"
+  "mesh:\n"
+  "  geometry:\n"
+  "    dim: 2\n"
+  "    size: 0.25\n"
+  "    polygons:\n"
+  "      - {region: rock, points: [[0, 0], [1, 0], [1, 0.5], [0, 0.5]]}\n"
+  "      - {region: air, points: [[0, 0.5], [1, 0.5], [1, 1], [0, 1]]}\n"
+  "    boundaries:\n"
+  "      - {name: walls, from: [0, 0], to: [1, 0]}\n"
+  "      - {name: top, from: [0, 1], to: [1, 1]}\n"
+  "time: {end: 0.05, dt_max: 0.01, max_retries: 8}\n"
+  "modules:\n"
+  "  - name: pfem2\n"
+  "    plugin: pfem2\n"
+  "    params:\n";
+
+static const char good_params[] =
+  "      rockfill: {regions: [rock]}\n"
+  "      boundaries: [{name: walls, type: noslip}, {name: top, type: pressure}]\n";
+
+/* Open (and, when `execute`, run) the scene with the given params block;
+ * return the status of the first step that failed. */
+static int try_scene(breach_ctx *ctx, const char *name, const char *params,
+                     bool execute)
+{
+  char text[4096], file[64], out[4200];
+  snprintf(text, sizeof text, "%s%s", mesh_section, params);
+  snprintf(file, sizeof file, "%s.yaml", name);
+  const char *scene = t_write_file(t_tmpdir(), file, text);
+  snprintf(out, sizeof out, "%s/out-%s", t_tmpdir(), name);
+  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
+                                 .output_dir = out,
+                                 .progress = BREACH_PROGRESS_NONE};
+  breach_run *run = NULL;
+  int rc = breach_run_open(ctx, scene, &o, &run);
+  if (!rc && execute) rc = breach_run_execute(run);
+  breach_run_destroy(&run);
+  return rc;
+}
+
+int main(void)
+{
+  breach_ctx *ctx = t_ctx();
+  char p[2048];
+  T_OK(ctx, try_scene(ctx, "good", good_params, true));
+
+  snprintf(p, sizeof p, "%s      rockfill_density: -1490\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "density", p, false), BREACH_ERR_INPUT,
+        "density.yaml:19:25: pfem2: rockfill_density = -1490 must be > 0");
+  snprintf(p, sizeof p, "%s      air_viscosity: -1e-4\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "viscosity", p, false), BREACH_ERR_INPUT,
+        "air_viscosity");
+  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
+           "0.01, friction_deg: 95}\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "friction", p, false), BREACH_ERR_INPUT,
+        "friction_deg");
+  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
+           "0.01, friction_deg: 30, regularisation: 0}\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "regularisation", p, false), BREACH_ERR_INPUT,
+        "regularisation");
+  T_ERR(ctx, try_scene(ctx, "region",
+                       "      rockfill: {regions: [dam]}\n"
+                       "      boundaries: [{name: top, type: pressure}]\n", false),
+        BREACH_ERR_INPUT, "region.yaml:17:28: pfem2: rockfill.regions: 'dam' "
+        "is not a region of the mesh");
+  T_ERR(ctx, try_scene(ctx, "nopressure",
+                       "      rockfill: {regions: [rock]}\n"
+                       "      boundaries: [{name: walls, type: slip}]\n", false),
+        BREACH_ERR_INPUT, "no pressure is fixed");
+  T_ERR(ctx, try_scene(ctx, "bctype",
+                       "      boundaries: [{name: walls, type: sticky}]\n", false),
+        BREACH_ERR_INPUT, "type must be slip, noslip or pressure");
+  T_ERR(ctx, try_scene(ctx, "bcname",
+                       "      boundaries: [{name: wall, type: slip}]\n", false),
+        BREACH_ERR_INPUT, "'wall' is not a boundary group of the mesh");
+  T_ERR(ctx, try_scene(ctx, "bckey",
+                       "      boundaries: [{name: walls, kind: slip}]\n", false),
+        BREACH_ERR_INPUT, "unknown key 'kind'");
+  /* an iteration that cannot converge: retried smaller, then a fatal error
+   * naming the time and the residual */
+  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
+           "0.01, friction_deg: 30}\n      max_iterations: 1\n"
+           "      tolerance: 1e-12\n      max_failures: 3\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "converge", p, true), BREACH_ERR_SOLVER,
+        "nonlinear iteration did not converge at t = 0 s");
+  T_ERR(ctx, try_scene(ctx, "converge2", p, true), BREACH_ERR_SOLVER,
+        "relative change 1 > tolerance 1e-12 after 1 iterations, in 3 attempts with smaller steps");
+  breach_ctx_destroy(&ctx);
+  return t_done("pfem2-input");
+}

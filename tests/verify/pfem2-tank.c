@@ -1,0 +1,113 @@
+/* Still rockfill tank (VALIDATION.md case 1, thesis section 4.1): 1 m of
+ * rockfill (rho = 1490, phi = 30 deg, visco-rigid) under 0.5 m of air in a
+ * closed 1 m wide tank with slip walls and p = 0 on the top.  Targets: the
+ * bottom pressure rho g h = 14 617 Pa (plus the air column's 4.9 Pa) within
+ * 0.5 %, no drift, rockfill at rest.  CI simulates 2 s instead of 10 s. */
+#include "pfem2-test.h"
+
+#include <math.h>
+
+#define TANK_SIZE 0.1       /* [m] element size: the thesis' 338 elements */
+#define TANK_END 2.0        /* [s] simulated (CI time; the case asks 10 s) */
+#define TANK_ROCK 1490.0    /* [kg/m^3] */
+#define TANK_AIR 1.0        /* [kg/m^3] */
+#define TANK_G 9.81         /* [m/s^2] */
+#define TANK_H 1.0          /* [m] rockfill depth */
+#define TANK_TOP 1.5        /* [m] tank height */
+#define PRESSURE_TOL 0.005  /* [1] case 1 */
+#define DRIFT_TOL 0.001     /* [1] relative change of the bottom pressure
+                               over the second half of the run */
+/* [m/s] case 1: velocity at the rockfill nodes (the solved field; the
+ * particles' FLIP velocities carry more noise, reported in the series) */
+#define ROCK_SPEED_TOL 1e-6
+
+static const char scene_fmt[] =
+  "breach: 1\n"
+  "mesh:\n"
+  "  geometry:\n"
+  "    dim: 2\n"
+  "    size: %g\n"
+  "    polygons:\n"
+  "      - {region: rock, points: [[0, 0], [1, 0], [1, %g], [0, %g]]}\n"
+  "      - {region: air, points: [[0, %g], [1, %g], [1, %g], [0, %g]]}\n"
+  "    boundaries:\n"
+  "      - {name: walls, from: [0, 0], to: [1, 0]}\n"
+  "      - {name: walls, from: [1, 0], to: [1, %g]}\n"
+  "      - {name: walls, from: [0, 0], to: [0, %g]}\n"
+  "      - {name: top, from: [0, %g], to: [1, %g]}\n"
+  "time: {end: %g, dt_max: 0.01}\n"
+  "modules:\n"
+  "  - name: pfem2\n"
+  "    plugin: pfem2\n"
+  "    params:\n"
+  "      rockfill: {regions: [rock]}\n"
+  "      constitutive: {law: visco-rigid, viscosity: 0.01, friction_deg: 30}\n"
+  "      boundaries:\n"
+  "        - {name: walls, type: slip}\n"
+  "        - {name: top, type: pressure, value: 0}\n"
+  "output: {every: %g, fields: [rock_pressure, rock_velocity, rock_phase]}\n";
+
+/* Mean bottom pressure [Pa] and the largest deviation from it. */
+static double bottom_pressure(breach_run *run, double *spread)
+{
+  const struct breach_mesh *m = run->mesh;
+  const double *p = pfem2_field(run, "rock_pressure");
+  double sum = 0, lo = INFINITY, hi = -INFINITY;
+  int n = 0;
+  for (breach_idx i = 0; i < m->n_nodes; i++) {
+    if (fabs(m->x[2 * i + 1]) > 1e-9) continue;
+    sum += p[i];
+    lo = fmin(lo, p[i]);
+    hi = fmax(hi, p[i]);
+    n++;
+  }
+  *spread = hi - lo;
+  return n ? sum / n : NAN;
+}
+
+static void tank(breach_ctx *ctx)
+{
+  char text[4096];
+  const double H = TANK_H, T = TANK_TOP;
+  snprintf(text, sizeof text, scene_fmt, TANK_SIZE, H, H, H, H, T, T, T, T, T,
+           T, TANK_END / 2, TANK_END / 2);
+  double wall1 = 0, wall2 = 0;
+  breach_run *run = pfem2_run(ctx, "tank-half", text, &wall1);
+  if (!run) return;
+  double spread1, p1 = bottom_pressure(run, &spread1);
+  breach_run_destroy(&run);
+  snprintf(text, sizeof text, scene_fmt, TANK_SIZE, H, H, H, H, T, T, T, T, T,
+           T, TANK_END, TANK_END / 2);
+  run = pfem2_run(ctx, "tank", text, &wall2);
+  if (!run) return;
+  double spread2, p2 = bottom_pressure(run, &spread2);
+  const double exact = TANK_ROCK * TANK_G * H + TANK_AIR * TANK_G * (T - H);
+  const struct breach_mesh *m = run->mesh;
+  const double *u = pfem2_field(run, "rock_velocity");
+  const double *ph = pfem2_field(run, "rock_phase");
+  double rock_speed = 0, air_speed = 0;
+  for (breach_idx i = 0; i < m->n_nodes; i++) {
+    double s = hypot(u[2 * i], u[2 * i + 1]);
+    if (ph[i] < 0) rock_speed = fmax(rock_speed, s);
+    else air_speed = fmax(air_speed, s);
+  }
+  double err = fabs(p2 - exact) / exact, drift = fabs(p2 - p1) / exact;
+  printf("  still tank, %ld elements, %g s simulated in %.2f s wall: bottom "
+         "pressure %.1f Pa (exact %.1f, error %.3f %%, spread %.1f Pa), drift "
+         "over the second half %.4f %%, largest speed at rockfill nodes %.2e "
+         "m/s, at air nodes %.2e m/s\n", (long)m->n_elems, TANK_END, wall2,
+         p2, exact, 100 * err, spread2, 100 * drift, rock_speed, air_speed);
+  T_CHECK(err < PRESSURE_TOL);
+  T_CHECK(spread2 < PRESSURE_TOL * exact);
+  T_CHECK(drift < DRIFT_TOL);
+  T_CHECK(rock_speed < ROCK_SPEED_TOL);
+  breach_run_destroy(&run);
+}
+
+int main(void)
+{
+  breach_ctx *ctx = t_ctx();
+  tank(ctx);
+  breach_ctx_destroy(&ctx);
+  return t_done("pfem2-tank");
+}
