@@ -297,3 +297,35 @@ int fluid_materials_read(struct fluid *f, const breach_snode *list)
   }
   return BREACH_OK;
 }
+
+void fluid_boundary_flux(const struct fluid *f, const double *u, double *in,
+                         double *out)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  const double *phi = breach_field_data(f->f_phi, 0);
+  *in = 0;
+  *out = 0;
+  for (breach_idx b = 0; b < m->n_bfaces; b++) {
+    const breach_idx *v = m->bface + (size_t)b * (size_t)d;
+    bool open = false;
+    double q = 0, wet = 0;
+    for (int c = 0; c < d; c++) {
+      breach_idx i = v[c];
+      open = open || f->pfixed[i] ||
+             (f->node_bc[i] == FLUID_NODE_FIXED &&
+              (f->ufix[(size_t)i * (size_t)d] != 0 ||
+               f->ufix[(size_t)i * (size_t)d + (size_t)(d - 1)] != 0 ||
+               (d == 3 && f->ufix[(size_t)i * (size_t)d + 1] != 0)));
+      for (int a = 0; a < d; a++)
+        q += u[(size_t)i * (size_t)d + (size_t)a] *
+             m->bface_normal[(size_t)b * (size_t)d + (size_t)a] / d;
+      wet += phi[i] < 0 ? 1.0 / d : 0.0;
+    }
+    if (!open) continue;
+    /* only the wet part of a face carries water */
+    double flux = q * m->bface_area[b] * wet;
+    if (flux < 0) *in -= flux;
+    else *out += flux;
+  }
+}

@@ -110,6 +110,12 @@ struct fluid {
   struct breach_csr *A;
   breach_solver *solver;
 
+  /* volume ledger: cumulative boundary volumes, series per accepted step */
+  breach_series *ledger;
+  double dt_last;          /* [s] step of the last advance */
+  double inflow, outflow;  /* [m^d] since the start */
+  double stored0;          /* [m^d] pore water at the start */
+
   breach_timer *t_mom, *t_pres, *t_ls, *t_redist, *t_extra;
   long steps, rejected;
 };
@@ -136,6 +142,14 @@ void fluid_levelset_convect(struct fluid *f, const double *u,
 void fluid_redistance(struct fluid *f, double *phi);
 /* [m^d] pore water volume: porosity times the volume where phi < 0. */
 double fluid_water_volume(const struct fluid *f, const double *phi);
+/* [m^d/s] volume flux in (> 0) and out (< 0) through the boundary faces
+ * with a velocity or pressure condition, at the velocity u. */
+void fluid_boundary_flux(const struct fluid *f, const double *u,
+                         double *in, double *out);
+
+/* Shift phi by a constant so that the pore water volume is `target`. */
+void fluid_volume_correct(struct fluid *f, double *phi, double target);
+
 /* Read `initial` into phi and a hydrostatic first pressure. */
 int fluid_initial_read(struct fluid *f, const breach_snode *node);
 

@@ -39,6 +39,10 @@ static const struct breach_param fluid_params[] = {
    "(reference: 5; the level set moves through them)"},
   {"redistance_every", BREACH_PARAM_INT, NULL, "5", 0, 1000000, 0, NULL, 0,
    "steps between re-distancing of the level set (reference: 5; 0: never)"},
+  {"conserve_volume", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
+   "shift the level set by a constant each step so that the water volume "
+   "follows the boundary fluxes (the reference solver has no such "
+   "correction and gains or loses water)"},
   {"cfl", BREACH_PARAM_DOUBLE, "1", "0.5", 0, 1, BREACH_PARAM_MIN_EXCLUSIVE,
    NULL, 0, "safety factor on the convective and viscous step limit "
    "(reference solver: 0.5)"},
@@ -89,6 +93,7 @@ static int fluid_create(void *state, const struct breach_env *env)
   f->law = breach_param_instance(env->params, "resistance");
   f->n_layers = (int)breach_param_int(env->params, "layers");
   f->redistance_every = (int)breach_param_int(env->params, "redistance_every");
+  f->conserve_volume = breach_param_bool(env->params, "conserve_volume");
   f->own_materials =
       strcmp(breach_param_string(env->params, "porosity_from"), "materials") == 0;
   BREACH_CHECK(f->dim == 2 || f->dim == 3, f->ctx, BREACH_ERR_INPUT,
@@ -207,6 +212,12 @@ static int fluid_init(void *state, double t0)
                                            f->mesh->n2n, 1, &f->A));
   BREACH_CALL(breach_solver_create(f->ctx, BREACH_SOLVER_CHOLMOD, f->A,
                                    &f->solver));
+  f->stored0 = fluid_water_volume(f, breach_field_data(f->f_phi, 0));
+  char series[256];
+  snprintf(series, sizeof series, "%s-volume", f->name);
+  if (f->env->output)
+    BREACH_CALL(breach_series_open(f->env->output, series,
+                                   "t,inflow,outflow,stored", &f->ledger));
   f->t_mom = breach_timer_get(f->ctx, "fluid/momentum");
   f->t_pres = breach_timer_get(f->ctx, "fluid/pressure");
   f->t_ls = breach_timer_get(f->ctx, "fluid/levelset");
@@ -228,6 +239,7 @@ static int fluid_advance(void *state, double t, double dt)
   struct fluid *f = state;
   if (!f->own_materials) BREACH_CALL(check_materials(f));
   BREACH_CALL(fluid_step(f, t, dt));
+  f->dt_last = dt;
   double limit = fluid_dt_limit(f, breach_field_data(f->f_u, 0), f->cfl_reject);
   if (dt > limit) {
     f->rejected++;
@@ -241,8 +253,41 @@ static int fluid_advance(void *state, double t, double dt)
 static int fluid_accept(void *state, double t)
 {
   struct fluid *f = state;
-  (void)t;
   f->steps++;
+  double in, out;
+  fluid_boundary_flux(f, breach_field_data(f->f_u, 0), &in, &out);
+  f->inflow += in * f->dt_last;
+  f->outflow += out * f->dt_last;
+  if (!f->ledger) return BREACH_OK;
+  double row[4] = {t, f->inflow, f->outflow,
+                   fluid_water_volume(f, breach_field_data(f->f_phi, 0))};
+  return breach_series_row(f->ledger, row);
+}
+
+/* The ledger's totals live outside fields: kept in checkpoints. */
+static int fluid_save(void *state, breach_checkpoint *cp)
+{
+  const struct fluid *f = state;
+  double v[3] = {f->inflow, f->outflow, f->stored0};
+  long counters[2] = {f->steps, f->rejected};
+  BREACH_CALL(breach_checkpoint_put(cp, "ledger", v, sizeof v));
+  return breach_checkpoint_put(cp, "counters", counters, sizeof counters);
+}
+
+static int fluid_load(void *state, breach_checkpoint *cp)
+{
+  struct fluid *f = state;
+  double v[3];
+  long counters[2];
+  size_t bytes = sizeof v;
+  BREACH_CALL(breach_checkpoint_get(cp, "ledger", v, &bytes));
+  bytes = sizeof counters;
+  BREACH_CALL(breach_checkpoint_get(cp, "counters", counters, &bytes));
+  f->inflow = v[0];
+  f->outflow = v[1];
+  f->stored0 = v[2];
+  f->steps = counters[0];
+  f->rejected = counters[1];
   return BREACH_OK;
 }
 
@@ -252,6 +297,12 @@ static void fluid_report(void *state)
   breach_log(f->ctx, BREACH_LOG_INFO, f->name, "%ld steps, %ld rejected, "
              "%ld nodes, %ld node pairs, %ld porous nodes", f->steps,
              f->rejected, (long)f->n, (long)f->e.nnz, (long)f->n_porous);
+  double stored = fluid_water_volume(f, breach_field_data(f->f_phi, 0));
+  double err = stored - f->stored0 - f->inflow + f->outflow;
+  breach_log(f->ctx, BREACH_LOG_INFO, f->name, "water volume [m^%d]: start "
+             "%.6g, in %.6g, out %.6g, now %.6g; imbalance %.3g (%.3g %% of "
+             "the start)", f->dim, f->stored0, f->inflow, f->outflow, stored,
+             err, f->stored0 > 0 ? 100 * err / f->stored0 : 0.0);
 }
 
 static void fluid_destroy(void *state)
@@ -287,6 +338,8 @@ static const struct breach_module_methods fluid_methods = {
   .stable_dt = fluid_stable_dt,
   .advance = fluid_advance,
   .accept = fluid_accept,
+  .save = fluid_save,
+  .load = fluid_load,
   .report = fluid_report,
   .destroy = fluid_destroy,
 };

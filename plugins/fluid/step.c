@@ -331,6 +331,12 @@ int fluid_step(struct fluid *f, double t, double dt)
       fluid_redistance(f, phi);
       breach_timer_stop(f->t_redist);
     }
+    if (f->conserve_volume && f->n_active > 0) {
+      double in, out;
+      fluid_boundary_flux(f, f->u0, &in, &out);
+      fluid_volume_correct(f, phi, f->stored0 + f->inflow - f->outflow +
+                                       (in - out) * dt);
+    }
     fluid_layers(f, phi);
   }
 

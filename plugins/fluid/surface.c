@@ -116,7 +116,7 @@ static void ls_rhs(struct fluid *f, const double *u, const double *phi,
       conv += ag * dphi;
       stab += ala * dphi - agt * f->lsproj[j];
     }
-    r[i] = -conv - f->lstau[i] * stab;
+    r[i] = (-conv - f->lstau[i] * stab) / f->e.mass[i];
   }
 }
 
@@ -400,6 +400,7 @@ int fluid_initial_read(struct fluid *f, const breach_snode *node)
                    "initial box needs min and max", breach_snode_where(b),
                    f->name);
       double bl[FLUID_MAX_DIM], bh[FLUID_MAX_DIM], c[FLUID_MAX_DIM];
+      breach_idx inside = 0;
       size_t nl = 0, nh = 0;
       BREACH_CALL(breach_snode_doubles(f->ctx, bmin, "m", bl, (size_t)d, &nl));
       BREACH_CALL(breach_snode_doubles(f->ctx, bmax, "m", bh, (size_t)d, &nh));
@@ -412,17 +413,42 @@ int fluid_initial_read(struct fluid *f, const breach_snode *node)
                      breach_snode_where(b), f->name);
         c[a] = 0.5 * (bl[a] + bh[a]);
       }
-      BREACH_CHECK(breach_mesh_locate(m, c, -1, NULL) >= 0, f->ctx,
-                   BREACH_ERR_INPUT, "%s: %s: initial water box %zu (centre "
-                   "%g, %g%s) lies outside the mesh", breach_snode_where(b),
-                   f->name, k, c[0], c[1], d == 3 ? ", ..." : "");
       for (breach_idx i = 0; i < f->n; i++) {
         const double *x = m->x + (size_t)i * (size_t)d;
         double s = box_distance(x, bl, bh, d);
         phi[i] = fmin(phi[i], s);
         if (s <= 0) p[i] = fmax(p[i], f->rho * g * (bh[d - 1] - x[d - 1]));
+        inside += s < 0;
       }
+      BREACH_CHECK(inside > 0, f->ctx, BREACH_ERR_INPUT, "%s: %s: initial "
+                   "water box %zu (centre %g, %g%s) holds no node of the "
+                   "mesh: it lies outside the mesh or is smaller than an "
+                   "element", breach_snode_where(b), f->name, k, c[0], c[1],
+                   d == 3 ? ", ..." : "");
     }
   }
   return BREACH_OK;
+}
+
+void fluid_volume_correct(struct fluid *f, double *phi, double target)
+{
+  /* secant on V(phi + delta) = target; V falls as delta grows.  A few
+   * iterations reach round-off: V is piecewise smooth in delta */
+  enum { ITERATIONS = 4 };
+  const double h = f->e.hmin[f->active[0]];
+  double d0 = 0, v0 = fluid_water_volume(f, phi);
+  double d1 = 1e-3 * h, v1;
+  for (breach_idx i = 0; i < f->n; i++) phi[i] += d1;
+  v1 = fluid_water_volume(f, phi);
+  for (int it = 0; it < ITERATIONS && v1 != v0; it++) {
+    double d2 = d1 + (target - v1) * (d1 - d0) / (v1 - v0);
+    /* [1] at most a tenth of an element per step: the correction only
+     * undoes the small drift of one step */
+    d2 = fmax(-0.1 * h, fmin(0.1 * h, d2));
+    for (breach_idx i = 0; i < f->n; i++) phi[i] += d2 - d1;
+    d0 = d1;
+    v0 = v1;
+    d1 = d2;
+    v1 = fluid_water_volume(f, phi);
+  }
 }

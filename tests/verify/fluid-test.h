@@ -12,7 +12,7 @@
 
 /* Open and execute the scene `text` (written as name.yaml); NULL after a
  * failure, which is recorded. */
-static breach_run *fluid_run(breach_ctx *ctx, const char *name, const char *text)
+static inline breach_run *fluid_run(breach_ctx *ctx, const char *name, const char *text)
 {
   const char *dir = t_tmpdir();
   char file[256], out[4200];
@@ -41,7 +41,7 @@ static breach_run *fluid_run(breach_ctx *ctx, const char *name, const char *text
 }
 
 /* Component c of nodal field `name` interpolated at x (NaN outside). */
-static double fluid_sample(breach_run *run, const char *name, int c,
+static inline double fluid_sample(breach_run *run, const char *name, int c,
                            const double *x)
 {
   const struct breach_mesh *m = run->mesh;

@@ -8,6 +8,7 @@ verify_tests += {
   'fluid-cavity' : files('fluid-cavity.c'),
   'fluid-channel' : files('fluid-channel.c'),
   'fluid-tank' : files('fluid-tank.c'),
+  'fluid-dambreak' : files('fluid-dambreak.c'),
 }
 
 # structure: constitutive laws
