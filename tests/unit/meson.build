@@ -64,6 +64,11 @@ test('unit/plot',
   env : plot_env,
   timeout : 120)
 
+# water: fluid-levelset
+unit_tests += {
+  'fluid-errors' : files('fluid-errors.c'),
+}
+
 # Every resistance law on the plugin path through the same checks,
 # including the out-of-tree example, built here against this tree's headers
 # exactly as its own meson.build builds it against an installed breach.
