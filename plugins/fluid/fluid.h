@@ -109,6 +109,11 @@ struct fluid {
   unsigned char *dfix;           /* n: Dirichlet rows of the Poisson problem */
   struct breach_csr *A;
   breach_solver *solver;
+  bool factored;                 /* the solver holds a factorisation */
+  int refactor_iterations;       /* CG iterations before refactorising */
+  double cg_tol;                 /* [1] relative residual of the CG */
+  double *cg_r, *cg_z, *cg_p, *cg_q; /* n: CG vectors */
+  long cg_iterations, refactors;
 
   /* volume ledger: cumulative boundary volumes, series per accepted step */
   breach_series *ledger;

@@ -43,6 +43,13 @@ static const struct breach_param fluid_params[] = {
    "shift the level set by a constant each step so that the water volume "
    "follows the boundary fluxes (the reference solver has no such "
    "correction and gains or loses water)"},
+  {"refactor_iterations", BREACH_PARAM_INT, NULL, "20", 0, 1000, 0, NULL, 0,
+   "the pressure is solved by conjugate gradients preconditioned with the "
+   "last Cholesky factor; more iterations than this refactorise (0: factor "
+   "every step)"},
+  {"pressure_tolerance", BREACH_PARAM_DOUBLE, "1", "1e-10", 0, 1e-3,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "relative residual at which the pressure iterations stop"},
   {"cfl", BREACH_PARAM_DOUBLE, "1", "0.5", 0, 1, BREACH_PARAM_MIN_EXCLUSIVE,
    NULL, 0, "safety factor on the convective and viscous step limit "
    "(reference solver: 0.5)"},
@@ -94,6 +101,8 @@ static int fluid_create(void *state, const struct breach_env *env)
   f->n_layers = (int)breach_param_int(env->params, "layers");
   f->redistance_every = (int)breach_param_int(env->params, "redistance_every");
   f->conserve_volume = breach_param_bool(env->params, "conserve_volume");
+  f->refactor_iterations = (int)breach_param_int(env->params, "refactor_iterations");
+  f->cg_tol = breach_param_double(env->params, "pressure_tolerance");
   f->own_materials =
       strcmp(breach_param_string(env->params, "porosity_from"), "materials") == 0;
   BREACH_CHECK(f->dim == 2 || f->dim == 3, f->ctx, BREACH_ERR_INPUT,
@@ -126,7 +135,7 @@ static int alloc_work(struct fluid *f)
   double **sc[] = {&f->pfix, &f->por_n, &f->por_d, &f->por_s, &f->por_sec,
                    &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b, &f->p0,
                    &f->phik, &f->phir, &f->lsproj, &f->lstau, &f->dist,
-                   &f->ptarget};
+                   &f->ptarget, &f->cg_r, &f->cg_z, &f->cg_p, &f->cg_q};
   for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
     *sc[k] = calloc(n, sizeof **sc[k]);
     if (!*sc[k]) return BREACH_ERR_NOMEM;
@@ -297,6 +306,13 @@ static void fluid_report(void *state)
   breach_log(f->ctx, BREACH_LOG_INFO, f->name, "%ld steps, %ld rejected, "
              "%ld nodes, %ld node pairs, %ld porous nodes", f->steps,
              f->rejected, (long)f->n, (long)f->e.nnz, (long)f->n_porous);
+  struct breach_solver_stats st = {0};
+  if (f->solver) breach_solver_get_stats(f->solver, &st);
+  breach_log(f->ctx, BREACH_LOG_INFO, f->name, "pressure: %ld refactorisations "
+             "after the first, %.2f preconditioned iterations per step; "
+             "factorisations %.3f s, solves %.3f s (%ld)", f->refactors,
+             f->steps > 0 ? (double)f->cg_iterations / (double)f->steps : 0.0,
+             st.time_numeric, st.time_solve, st.solves);
   double stored = fluid_water_volume(f, breach_field_data(f->f_phi, 0));
   double err = stored - f->stored0 - f->inflow + f->outflow;
   breach_log(f->ctx, BREACH_LOG_INFO, f->name, "water volume [m^%d]: start "
@@ -313,7 +329,7 @@ static void fluid_destroy(void *state)
                     f->pfix, f->por_n, f->por_d, f->por_s, f->por_sec,
                     f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis,
                     f->p0, f->phik, f->phir, f->lsproj, f->lstau, f->dist,
-                    f->ptarget};
+                    f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q};
   for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
   free(f->slip_k);
   free(f->node_bc);

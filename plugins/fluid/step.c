@@ -187,6 +187,59 @@ static void momentum(struct fluid *f, const double *p, const double *us,
   fluid_bc_apply(f, ustar);
 }
 
+/* Sum of x_i y_i in index order (the same for any thread count). */
+static double dot(const double *x, const double *y, breach_idx n)
+{
+  double s = 0;
+  for (breach_idx i = 0; i < n; i++) s += x[i] * y[i];
+  return s;
+}
+
+/* A dp = b by conjugate gradients preconditioned with the last Cholesky
+ * factorisation: the matrix changes little from step to step, so a stale
+ * factor is an excellent preconditioner and a solve costs far less than a
+ * factorisation.  When the iterations exceed `refactor_iterations` (or on
+ * the first step) the matrix is factorised afresh and solved directly. */
+static int pressure_solve(struct fluid *f)
+{
+  const breach_idx n = f->n;
+  double *r = f->cg_r, *z = f->cg_z, *q = f->cg_p, *Aq = f->cg_q;
+  if (!f->factored) {
+    BREACH_CALL(breach_solver_factor(f->solver, f->A));
+    f->factored = true;
+    return breach_solver_solve(f->solver, f->b, f->dp);
+  }
+  /* start from the Dirichlet values already in b (fixed rows) and 0 */
+  for (breach_idx i = 0; i < n; i++) f->dp[i] = f->dfix[i] ? f->b[i] : 0;
+  breach_csr_matvec(f->A, f->dp, Aq);
+  for (breach_idx i = 0; i < n; i++) r[i] = f->b[i] - Aq[i];
+  const double bnorm = sqrt(dot(f->b, f->b, n));
+  const double tol = f->cg_tol * (bnorm > 0 ? bnorm : 1.0);
+  BREACH_CALL(breach_solver_solve(f->solver, r, z));
+  memcpy(q, z, (size_t)n * sizeof *q);
+  double rz = dot(r, z, n);
+  int it = 0;
+  while (sqrt(dot(r, r, n)) > tol) {
+    if (++it > f->refactor_iterations) {
+      f->refactors++;
+      BREACH_CALL(breach_solver_factor(f->solver, f->A));
+      return breach_solver_solve(f->solver, f->b, f->dp);
+    }
+    breach_csr_matvec(f->A, q, Aq);
+    double alpha = rz / dot(q, Aq, n);
+    for (breach_idx i = 0; i < n; i++) {
+      f->dp[i] += alpha * q[i];
+      r[i] -= alpha * Aq[i];
+    }
+    BREACH_CALL(breach_solver_solve(f->solver, r, z));
+    double rz1 = dot(r, z, n);
+    for (breach_idx i = 0; i < n; i++) q[i] = z[i] + rz1 / rz * q[i];
+    rz = rz1;
+  }
+  f->cg_iterations += it;
+  return BREACH_OK;
+}
+
 /* Pressure increment: (dt' + tau) n L dp = -rho D u* - tau n S(p),
  * dt' = dt / (1 + dt alpha), with Dirichlet rows where the pressure is
  * given.  S is the stabilising term int grad N_i . r of the momentum
@@ -245,8 +298,7 @@ static int pressure(struct fluid *f, const double *ustar, const double *p,
     f->dp[i] = f->pfixed[i] ? f->pfix[i] - p[i] : 0.0;
   }
   BREACH_CALL(breach_csr_dirichlet(f->ctx, f->A, f->dfix, f->dp, f->b));
-  BREACH_CALL(breach_solver_factor(f->solver, f->A));
-  return breach_solver_solve(f->solver, f->b, f->dp);
+  return pressure_solve(f);
 }
 
 /* u = u* - dt' n / (rho m) G dp, then the boundary conditions. */

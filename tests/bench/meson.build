@@ -32,3 +32,14 @@ test('bench/pfem2',
   env : bench_env,
   depends : breach_plugin_targets,
   timeout : 3600)
+
+# water: fluid-levelset
+test('bench/fluid',
+  executable('bench-fluid', 'fluid-bench.c',
+    include_directories : include_directories('../verify'),
+    dependencies : [test_common_dep],
+    export_dynamic : true),
+  suite : 'bench',
+  env : bench_env,
+  depends : breach_plugin_targets,
+  timeout : 900)

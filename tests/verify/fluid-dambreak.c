@@ -1,187 +1,23 @@
-/* Dam break on a dry bed (VALIDATION.md case 9) against Martin & Moyce
- * (1952), tests/data/martin-moyce-1952-n2-2.csv: a column a wide and 2a
- * high, a = 2.25 in.  The front is read from a probe line along the floor;
- * targets: fitted front speed dZ/dT over 1.43 <= T <= 3.33 within 2 % of
- * 1.319, RMS relative error of Z after the best shift in T below 2.5 %,
- * water volume conserved within 0.5 %.
- *
- * Not reached yet: the front speed.  At h = a/12 it is 1.365 (+3.5 %) and
- * at a/20 1.381 (+4.7 %): the module's converged front runs faster than
- * the measurement, so the test guards the present figure (5 %) and prints
- * it, instead of asserting the 2 % goal it does not meet. */
-#include "fluid-test.h"
-
-#define DB_A 0.05715          /* [m] column width a */
-#define DB_G 9.81             /* [m/s^2] */
-#define DB_SPEED 1.319        /* measured dZ/dT */
-#define DB_SPEED_TOL 0.02   /* the goal (VALIDATION.md) */
-#define DB_SPEED_GUARD 0.05 /* what the module reaches now, see above */
-#define DB_RMS_TOL 0.025
-#define DB_VOLUME_TOL 0.005
-#define DB_MAX_SAMPLES 512
-#define DB_PROBE_POINTS 601   /* points of the floor probe line */
-
-struct front { int n; double T[DB_MAX_SAMPLES], Z[DB_MAX_SAMPLES]; };
-
-/* Front Z(T) from probe-floor.csv (t,point,x,y,water_level_set): the last
- * zero crossing of phi along the floor at each sample time. */
-static void read_front(const char *dir, struct front *fr)
-{
-  char path[4300], line[256];
-  snprintf(path, sizeof path, "%s/probe-floor.csv", dir);
-  FILE *fp = fopen(path, "r");
-  fr->n = 0;
-  if (!fp) {
-    t_fail(__FILE__, __LINE__, "cannot open %s", path);
-    return;
-  }
-  double tcur = -1, xprev = 0, pprev = 0, front = 0;
-  const double scale = sqrt(2 * DB_G / DB_A);
-  while (fgets(line, sizeof line, fp)) {
-    double t, x, y, phi;
-    int k;
-    if (sscanf(line, "%lf,%d,%lf,%lf,%lf", &t, &k, &x, &y, &phi) != 5) continue;
-    if (t != tcur) {
-      if (tcur >= 0 && fr->n < DB_MAX_SAMPLES) {
-        fr->T[fr->n] = tcur * scale;
-        fr->Z[fr->n++] = front / DB_A;
-      }
-      tcur = t;
-      front = 0;
-    } else if (pprev < 0 && phi >= 0) {
-      front = xprev + (x - xprev) * (-pprev) / (phi - pprev);
-    }
-    xprev = x;
-    pprev = phi;
-  }
-  if (tcur >= 0 && fr->n < DB_MAX_SAMPLES) {
-    fr->T[fr->n] = tcur * scale;
-    fr->Z[fr->n++] = front / DB_A;
-  }
-  fclose(fp);
-}
-
-/* Z of the computed front at T, linearly interpolated (NaN outside). */
-static double front_at(const struct front *fr, double T)
-{
-  for (int k = 1; k < fr->n; k++)
-    if (fr->T[k - 1] <= T && T <= fr->T[k])
-      return fr->Z[k - 1] + (fr->Z[k] - fr->Z[k - 1]) * (T - fr->T[k - 1]) /
-                                (fr->T[k] - fr->T[k - 1]);
-  return NAN;
-}
-
-/* Stored water volume at the first and last row of the ledger series. */
-static void read_volume(const char *dir, double *v0, double *v1)
-{
-  char path[4300], line[256];
-  snprintf(path, sizeof path, "%s/series-fluid-levelset-volume.csv", dir);
-  FILE *fp = fopen(path, "r");
-  *v0 = *v1 = NAN;
-  if (!fp) {
-    t_fail(__FILE__, __LINE__, "cannot open %s", path);
-    return;
-  }
-  while (fgets(line, sizeof line, fp)) {
-    double t, in, out, st;
-    if (sscanf(line, "%lf,%lf,%lf,%lf", &t, &in, &out, &st) != 4) continue;
-    if (isnan(*v0)) *v0 = st;
-    *v1 = st;
-  }
-  fclose(fp);
-}
+/* Dam break on a dry bed (VALIDATION.md case 9) at the CI resolution
+ * a/12; see fluid-dambreak.h for the case and the figures. */
+#include "fluid-dambreak.h"
 
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
-  const double a = DB_A, h = a / 12;
-  char text[4096];
-  snprintf(text, sizeof text,
-    "breach: 1\n"
-    "mesh:\n"
-    "  geometry:\n"
-    "    dim: 2\n"
-    "    size: %.17g\n"
-    "    polygons:\n"
-    "      - {region: tank, points: [[0, 0], [%.17g, 0], [%.17g, %.17g], [0, %.17g]]}\n"
-    "    boundaries:\n"
-    "      - {name: walls, from: [0, 0], to: [%.17g, 0]}\n"
-    "      - {name: walls, from: [0, 0], to: [0, %.17g]}\n"
-    "      - {name: walls, from: [%.17g, 0], to: [%.17g, %.17g]}\n"
-    "time: {end: 0.19, dt_max: 0.002}\n"
-    "modules:\n"
-    "  - plugin: fluid-levelset\n"
-    "    params:\n"
-    "      initial: {boxes: [{min: [-1, -1], max: [%.17g, %.17g]}]}\n"
-    "      boundaries:\n"
-    "        - {name: walls, type: slip}\n"
-    "output:\n"
-    "  fields: [water_level_set]\n"
-    "  probes:\n"
-    "    - name: floor\n"
-    "      line: {from: [0, 0], to: [%.17g, 0], n: %d}\n"
-    "      fields: [water_level_set]\n"
-    "      every: 0.002\n",
-    h, 6 * a, 6 * a, 2.5 * a, 2.5 * a, 6 * a, 2.5 * a, 6 * a, 6 * a, 2.5 * a,
-    a, 2 * a, 6 * a, DB_PROBE_POINTS);
-  breach_run *run = fluid_run(ctx, "dambreak", text);
-  if (!run) return t_done("verify/fluid-dambreak");
-  const char *dir = run->output_dir;
-  struct front fr;
-  read_front(dir, &fr);
-  /* least-squares front speed over 1.43 <= T <= 3.33 */
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int np = 0;
-  for (int k = 0; k < fr.n; k++) {
-    if (fr.T[k] < 1.43 || fr.T[k] > 3.33) continue;
-    sx += fr.T[k];
-    sy += fr.Z[k];
-    sxx += fr.T[k] * fr.T[k];
-    sxy += fr.T[k] * fr.Z[k];
-    np++;
-  }
-  double speed = np > 2 ? (np * sxy - sx * sy) / (np * sxx - sx * sx) : NAN;
-  /* RMS relative error against the measurements after the best shift */
-  FILE *fp = fopen(t_data("martin-moyce-1952-n2-2.csv"), "r");
-  double mT[64], mZ[64];
-  int nm = 0;
-  char line[256];
-  while (fp && fgets(line, sizeof line, fp) && nm < 64)
-    if (sscanf(line, "%lf,%lf", &mT[nm], &mZ[nm]) == 2) nm++;
-  if (fp) fclose(fp);
-  double best = INFINITY, best_shift = 0;
-  for (double s = -1.0; s <= 1.0; s += 0.005) {
-    double sum = 0;
-    int cnt = 0;
-    for (int k = 0; k < nm; k++) {
-      if (mT[k] < 1.43 || mT[k] > 3.33) continue;
-      double z = front_at(&fr, mT[k] + s);
-      if (isnan(z)) continue;
-      sum += (z - mZ[k]) * (z - mZ[k]) / (mZ[k] * mZ[k]);
-      cnt++;
-    }
-    if (cnt < 5) continue;
-    double rms = sqrt(sum / cnt);
-    if (rms < best) {
-      best = rms;
-      best_shift = s;
-    }
-  }
-  double v0, v1;
-  read_volume(dir, &v0, &v1);
-  double dv = fabs(v1 - v0) / v0;
-  printf("  dam break, h = a/%g: front speed dZ/dT = %.4f (measured %.3f, "
+  struct db_result r;
+  dambreak_run(ctx, 12, &r);
+  printf("  dam break, h = a/12: front speed dZ/dT = %.4f (measured %.3f, "
          "error %.2f %%), shifted RMS error %.2f %% (shift %.3f in T), "
-         "volume change %.3f %%\n", a / h, speed, DB_SPEED,
-         100 * fabs(speed - DB_SPEED) / DB_SPEED, 100 * best, best_shift,
-         100 * dv);
-  T_CHECK(nm > 10 && fr.n > 20);
-  if (fabs(speed - DB_SPEED) >= DB_SPEED_TOL * DB_SPEED)
+         "volume change %.3f %%, %.2f s wall\n", r.speed, DB_SPEED,
+         100 * fabs(r.speed - DB_SPEED) / DB_SPEED, 100 * r.rms, r.shift,
+         100 * r.dv, r.wall);
+  T_CHECK(r.ok);
+  if (fabs(r.speed - DB_SPEED) >= DB_SPEED_TOL * DB_SPEED)
     printf("  front speed misses the %.0f %% goal\n", 100 * DB_SPEED_TOL);
-  T_CHECK(fabs(speed - DB_SPEED) < DB_SPEED_GUARD * DB_SPEED);
-  T_CHECK(best < DB_RMS_TOL);
-  T_CHECK(dv < DB_VOLUME_TOL);
-  breach_run_destroy(&run);
+  T_CHECK(fabs(r.speed - DB_SPEED) < DB_SPEED_GUARD * DB_SPEED);
+  T_CHECK(r.rms < DB_RMS_TOL);
+  T_CHECK(r.dv < DB_VOLUME_TOL);
   breach_ctx_destroy(&ctx);
   return t_done("verify/fluid-dambreak");
 }
