@@ -211,7 +211,7 @@ static double map_pos(const struct breach_field_frame *fr, double v)
 
 static int draw_field(breach_ctx *ctx, cairo_t *cr, const struct breach_mesh *m,
                       const struct breach_result_field *f, int component,
-                      const struct breach_field_frame *fr)
+                      int dim, const struct breach_field_frame *fr)
 {
   cairo_pattern_t *p = cairo_pattern_create_mesh();
   for (breach_idx e = 0; e < m->n_elems; e++) {
@@ -220,7 +220,7 @@ static int draw_field(breach_ctx *ctx, cairo_t *cr, const struct breach_mesh *m,
       breach_idx node = m->elem[3 * e + k];
       to_px(fr, m->x + 2 * node, &q[k][0], &q[k][1]);
       size_t at = f->location == BREACH_LOC_NODE ? (size_t)node : (size_t)e;
-      s[k] = map_pos(fr, quantity(f, at, component, m->dim));
+      s[k] = map_pos(fr, quantity(f, at, component, dim));
     }
     shade_triangle(p, fr, q, s);
   }
@@ -327,16 +327,18 @@ static void arrow(cairo_t *cr, double x, double y, double ux, double uy)
 /* Arrows of a vector field sampled on a regular pixel grid; returns the
  * magnitude of the longest arrow (for the key). */
 static double draw_arrows(cairo_t *cr, const struct breach_mesh *m,
-                          const struct breach_result_field *f,
+                          const struct breach_result_field *f, const int comp[2],
                           const struct breach_field_frame *fr, double *len_px)
 {
   int nx = (int)floor(fr->area_w / ARROW_SPACING), ny = (int)floor(fr->area_h / ARROW_SPACING);
   if (nx < 1) nx = 1;
   if (ny < 1) ny = 1;
+  /* arrows show the components in the image's plane */
   double vmax = 0;
   for (size_t i = 0; i < f->n; i++) {
-    double v = quantity(f, i, -1, m->dim);
-    if (isfinite(v)) vmax = fmax(vmax, v);
+    const double *v = f->values + i * (size_t)f->ncomp;
+    double mag = hypot(v[comp[0]], v[comp[1]]);
+    if (isfinite(mag)) vmax = fmax(vmax, mag);
   }
   *len_px = ARROW_FILL * ARROW_SPACING;
   if (!(vmax > 0)) return 0;
@@ -356,12 +358,13 @@ static double draw_arrows(cairo_t *cr, const struct breach_mesh *m,
       hint = e;
       double u[2] = {0, 0};
       for (int c = 0; c < 2; c++) {
+        size_t col = (size_t)comp[c];
         if (f->location == BREACH_LOC_ELEM) {
-          u[c] = f->values[(size_t)e * (size_t)f->ncomp + (size_t)c];
+          u[c] = f->values[(size_t)e * (size_t)f->ncomp + col];
           continue;
         }
         for (int q = 0; q < 3; q++)
-          u[c] += bary[q] * f->values[(size_t)m->elem[3 * e + q] * (size_t)f->ncomp + (size_t)c];
+          u[c] += bary[q] * f->values[(size_t)m->elem[3 * e + q] * (size_t)f->ncomp + col];
       }
       double mag = hypot(u[0], u[1]);
       if (!isfinite(mag) || mag < ARROW_MIN_FRACTION * vmax) continue;
@@ -388,8 +391,11 @@ static void draw_particles(cairo_t *cr, const double *xyz, size_t n,
   cairo_fill(cr);
 }
 
-static void draw_axes(cairo_t *cr, const struct breach_field_frame *fr)
+static void draw_axes(cairo_t *cr, const struct breach_field_frame *fr,
+                      const char axis[2])
 {
+  char name[2][16];
+  for (int k = 0; k < 2; k++) snprintf(name[k], sizeof name[k], "%c [m]", axis[k]);
   double t[TICKS_MAX + 2];
   char label[32];
   cairo_set_source_rgb(cr, 0, 0, 0);
@@ -407,7 +413,7 @@ static void draw_axes(cairo_t *cr, const struct breach_field_frame *fr)
     breach_plot_tick_label(t[i], step, label, sizeof label);
     breach_plot_text(cr, px, base + 12, 0.5, 0, label);
   }
-  breach_plot_text(cr, fr->left + 0.5 * fr->area_w, base + 32, 0.5, 0, "x [m]");
+  breach_plot_text(cr, fr->left + 0.5 * fr->area_w, base + 32, 0.5, 0, name[0]);
   n = breach_plot_ticks(y0, fr->y1, fr->area_h < 120 ? 3 : TICKS_MAX, t);
   step = n > 1 ? t[1] - t[0] : 1;
   for (size_t i = 0; i < n; i++) {
@@ -421,7 +427,7 @@ static void draw_axes(cairo_t *cr, const struct breach_field_frame *fr)
   cairo_save(cr);
   cairo_translate(cr, 16, fr->top + 0.5 * fr->area_h);
   cairo_rotate(cr, -M_PI / 2);
-  breach_plot_text(cr, 0, 0, 0.5, 0.5, "y [m]");
+  breach_plot_text(cr, 0, 0, 0.5, 0.5, name[1]);
   cairo_restore(cr);
 }
 
@@ -514,7 +520,7 @@ static int render_impl(breach_ctx *ctx, breach_results *r, size_t step,
   const struct breach_mesh *m = breach_results_mesh(r);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  BREACH_CALL(draw_field(ctx, cr, m, f, opt->component, fr));
+  BREACH_CALL(draw_field(ctx, cr, m, f, opt->component, breach_results_dim(r), fr));
   draw_edges(cr, m, fr, opt->edges);
   if (opt->contour) {
     struct breach_result_field c;
@@ -535,7 +541,12 @@ static int render_impl(breach_ctx *ctx, breach_results *r, size_t step,
     int rc = a.ncomp >= 2 ? BREACH_OK
                           : BREACH_ERROR(ctx, BREACH_ERR_INPUT, "--arrows: '%s' "
                                          "is not a vector field", opt->arrows);
-    if (!rc) arrow_max = draw_arrows(cr, m, &a, fr, &arrow_len);
+    const int comp[2] = {breach_results_axis_component(r, 0),
+                         breach_results_axis_component(r, 1)};
+    if (!rc && comp[1] >= a.ncomp)
+      rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "--arrows: '%s' has no %c "
+                        "component", opt->arrows, breach_results_axis(r, 1));
+    if (!rc) arrow_max = draw_arrows(cr, m, &a, comp, fr, &arrow_len);
     snprintf(arrow_unit, sizeof arrow_unit, "%s", a.unit);
     free(a.values);
     BREACH_CALL(rc);
@@ -547,7 +558,8 @@ static int render_impl(breach_ctx *ctx, breach_results *r, size_t step,
     draw_particles(cr, xyz, n, fr);
     free(xyz);
   }
-  draw_axes(cr, fr);
+  const char axis[2] = {breach_results_axis(r, 0), breach_results_axis(r, 1)};
+  draw_axes(cr, fr, axis);
   char label[160], what[96] = "";
   if (f->ncomp > 1 && opt->component < 0) snprintf(what, sizeof what, " magnitude");
   else if (f->ncomp > 1)
@@ -561,8 +573,8 @@ static int render_impl(breach_ctx *ctx, breach_results *r, size_t step,
   draw_bar(cr, fr, label);
   if (arrow_max > 0) arrow_key(cr, fr, arrow_max, arrow_len, arrow_unit);
   char title[256];
-  snprintf(title, sizeof title, "%s%s at t = %g s", opt->field, what,
-           breach_results_time(r, step));
+  snprintf(title, sizeof title, "%s%s%s at t = %g s", opt->field, what,
+           breach_results_slice_text(r), breach_results_time(r, step));
   breach_plot_font(cr, FONT_TITLE, true);
   cairo_set_source_rgb(cr, 0, 0, 0);
   breach_plot_text(cr, fr->left + 0.5 * fr->area_w, 14, 0.5, 0, title);
@@ -584,7 +596,7 @@ int breach_field_plot_render(breach_results *r, size_t step,
   int w = 0, h = 0;
   memset(&fr, 0, sizeof fr);
   layout(m, opt->width, &fr, &w, &h);
-  set_range(opt, &f, m->dim, &fr);
+  set_range(opt, &f, breach_results_dim(r), &fr);
   cairo_surface_t *s = rc ? NULL : cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
   if (!rc && cairo_surface_status(s) != CAIRO_STATUS_SUCCESS)
     rc = BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "cannot create a %d x %d image", w, h);

@@ -29,6 +29,15 @@ struct breach_results {
   double *times;         /* [s] per step, in file order */
   char (*groups)[32];    /* step group names */
   char unit[64];         /* breach_results_unit's answer */
+  /* a planar slice of a 3D run: mesh is the slice, its node i lies on the
+   * edge slice_a[i] - slice_b[i] at weight slice_w[i], triangle e in
+   * tetrahedron slice_parent[e]; axis -1 when not sliced */
+  int slice_axis;
+  double slice_value;    /* [m] */
+  breach_idx *slice_a, *slice_b, *slice_parent;
+  double *slice_w;
+  size_t src_nodes, src_elems;
+  char slice_text[64];
 };
 
 static int h5_fail(breach_results *r, const char *doing)
@@ -116,6 +125,199 @@ static int topology_rows(breach_results *r, size_t *n)
   return BREACH_OK;
 }
 
+
+/* ------------------------------------------------------------------------ */
+/* Planar slices of tetrahedra */
+
+/* [1] nodes closer to the plane than this fraction of the mesh extent move
+ * the plane by as much: slice nodes then lie strictly inside edges, so no
+ * two coincide and no slice triangle is degenerate from a node on it. */
+#define SLICE_NUDGE 1e-9
+
+static int cmp_edge(const void *a, const void *b)
+{
+  const breach_idx *x = a, *y = b;
+  return x[0] != y[0] ? (x[0] > y[0]) - (x[0] < y[0]) : (x[1] > y[1]) - (x[1] < y[1]);
+}
+
+/* Index of edge (a, b), a < b, in the sorted unique list. */
+static size_t edge_index(const breach_idx *edges, size_t n, breach_idx a, breach_idx b)
+{
+  breach_idx key[2] = {a < b ? a : b, a < b ? b : a};
+  const breach_idx *hit = bsearch(key, edges, n, 2 * sizeof *edges, cmp_edge);
+  return (size_t)(hit - edges) / 2;
+}
+
+/* The crossing edges of one tetrahedron in cyclic order: 3 (a triangle) or
+ * 4 (a quadrilateral); returns their count. */
+static int tet_cut(const breach_idx *v, const double *d, breach_idx cut[4][2])
+{
+  int neg[4], pos[4], nn = 0, np = 0;
+  for (int k = 0; k < 4; k++) {
+    if (d[k] < 0) neg[nn++] = k;
+    else pos[np++] = k;
+  }
+  if (nn == 0 || np == 0) return 0;
+  int n = 0;
+  if (nn == 1 || np == 1) {
+    int lone = nn == 1 ? neg[0] : pos[0];
+    const int *other = nn == 1 ? pos : neg;
+    for (int k = 0; k < 3; k++) {
+      cut[n][0] = v[lone];
+      cut[n++][1] = v[other[k]];
+    }
+    return n;
+  }
+  /* two and two: n0p0, n0p1, n1p1, n1p0 go round the quadrilateral */
+  const int order[4][2] = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};
+  for (int k = 0; k < 4; k++) {
+    cut[k][0] = v[neg[order[k][0]]];
+    cut[k][1] = v[pos[order[k][1]]];
+  }
+  return 4;
+}
+
+static int build_slice(breach_results *r, const double *xyz, const breach_idx *tet,
+                       size_t nn, size_t ne)
+{
+  breach_ctx *ctx = r->ctx;
+  const int ax = r->slice_axis, u = ax == 0 ? 1 : 0, w = ax == 2 ? 1 : 2;
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < nn; i++) {
+    lo = fmin(lo, xyz[3 * i + ax]);
+    hi = fmax(hi, xyz[3 * i + ax]);
+  }
+  BREACH_CHECK(nn > 0 && r->slice_value > lo && r->slice_value < hi, ctx,
+               BREACH_ERR_INPUT, "--slice %c=%g: the mesh spans %c from %g m to "
+               "%g m", "xyz"[ax], r->slice_value, "xyz"[ax], lo, hi);
+  double value = r->slice_value, nudge = SLICE_NUDGE * (hi - lo);
+  for (size_t i = 0; i < nn; i++)
+    if (fabs(xyz[3 * i + ax] - value) < nudge) value += 2 * nudge;
+  /* crossing edges, then the slice triangles */
+  breach_idx *edges = breach_calloc(ctx, 8 * ne + 2, sizeof *edges);
+  breach_idx *tris = breach_calloc(ctx, 6 * ne + 1, sizeof *tris);
+  breach_idx *parent = breach_calloc(ctx, 2 * ne + 1, sizeof *parent);
+  int rc = edges && tris && parent ? BREACH_OK : BREACH_ERR_NOMEM;
+  size_t n_edges = 0, n_tris = 0;
+  for (size_t e = 0; !rc && e < ne; e++) {
+    double d[4];
+    for (int k = 0; k < 4; k++) d[k] = xyz[3 * (size_t)tet[4 * e + k] + ax] - value;
+    breach_idx cut[4][2];
+    int n = tet_cut(tet + 4 * e, d, cut);
+    for (int k = 0; k < n; k++) {
+      breach_idx a = cut[k][0], b = cut[k][1];
+      edges[2 * n_edges] = a < b ? a : b;
+      edges[2 * n_edges + 1] = a < b ? b : a;
+      n_edges++;
+    }
+  }
+  if (!rc && n_edges) qsort(edges, n_edges, 2 * sizeof *edges, cmp_edge);
+  size_t n_unique = 0;
+  for (size_t i = 0; !rc && i < n_edges; i++)
+    if (n_unique == 0 || cmp_edge(edges + 2 * i, edges + 2 * (n_unique - 1)) != 0) {
+      edges[2 * n_unique] = edges[2 * i];
+      edges[2 * n_unique + 1] = edges[2 * i + 1];
+      n_unique++;
+    }
+  if (!rc && n_unique < 3)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "--slice %c=%g cuts no element",
+                      "xyz"[ax], r->slice_value);
+  if (!rc) {
+    r->slice_a = breach_calloc(ctx, n_unique, sizeof *r->slice_a);
+    r->slice_b = breach_calloc(ctx, n_unique, sizeof *r->slice_b);
+    r->slice_w = breach_calloc(ctx, n_unique, sizeof *r->slice_w);
+    if (!r->slice_a || !r->slice_b || !r->slice_w) rc = BREACH_ERR_NOMEM;
+  }
+  for (size_t i = 0; !rc && i < n_unique; i++) {
+    breach_idx a = edges[2 * i], b = edges[2 * i + 1];
+    double da = xyz[3 * (size_t)a + ax] - value, db = xyz[3 * (size_t)b + ax] - value;
+    r->slice_a[i] = a;
+    r->slice_b[i] = b;
+    r->slice_w[i] = da / (da - db);
+  }
+  for (size_t e = 0; !rc && e < ne; e++) {
+    double d[4];
+    for (int k = 0; k < 4; k++) d[k] = xyz[3 * (size_t)tet[4 * e + k] + ax] - value;
+    breach_idx cut[4][2];
+    int n = tet_cut(tet + 4 * e, d, cut);
+    for (int t = 0; t + 2 < n; t++) {
+      breach_idx c[3] = {(breach_idx)edge_index(edges, n_unique, cut[0][0], cut[0][1]),
+                         (breach_idx)edge_index(edges, n_unique, cut[t + 1][0], cut[t + 1][1]),
+                         (breach_idx)edge_index(edges, n_unique, cut[t + 2][0], cut[t + 2][1])};
+      memcpy(tris + 3 * n_tris, c, sizeof c);
+      parent[n_tris++] = (breach_idx)e;
+    }
+  }
+  if (!rc) rc = breach_mesh_create(ctx, 2, (breach_idx)n_unique, (breach_idx)n_tris, &r->mesh);
+  if (!rc) {
+    for (size_t i = 0; i < n_unique; i++) {
+      const double *xa = xyz + 3 * (size_t)r->slice_a[i], *xb = xyz + 3 * (size_t)r->slice_b[i];
+      double t = r->slice_w[i];
+      r->mesh->x[2 * i] = (1 - t) * xa[u] + t * xb[u];
+      r->mesh->x[2 * i + 1] = (1 - t) * xa[w] + t * xb[w];
+    }
+    /* counter-clockwise in the (u, w) plane */
+    for (size_t e = 0; e < n_tris; e++) {
+      breach_idx *c = tris + 3 * e;
+      const double *p0 = r->mesh->x + 2 * c[0], *p1 = r->mesh->x + 2 * c[1],
+                   *p2 = r->mesh->x + 2 * c[2];
+      double area = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
+      if (area < 0) {
+        breach_idx tmp = c[1];
+        c[1] = c[2];
+        c[2] = tmp;
+      }
+    }
+    memcpy(r->mesh->elem, tris, 3 * n_tris * sizeof *tris);
+    r->slice_parent = parent;
+    parent = NULL;
+    r->src_nodes = nn;
+    r->src_elems = ne;
+    snprintf(r->slice_text, sizeof r->slice_text, " on %c = %g m", "xyz"[ax],
+             r->slice_value);
+    struct breach_mesh_source src = {.name = r->path};
+    rc = breach_mesh_finish_source(ctx, r->mesh, &src);
+  }
+  free(edges);
+  free(tris);
+  free(parent);
+  return rc;
+}
+
+static int read_slice(breach_results *r)
+{
+  double *xyz = NULL;
+  size_t nn = 0, cols = 0;
+  BREACH_CALL(read_doubles(r, r->file, "mesh/coordinates", (size_t)-1, &nn, &cols, &xyz));
+  size_t ne = 0;
+  int rc = cols == 3 ? topology_rows(r, &ne)
+                     : BREACH_ERROR(r->ctx, BREACH_ERR_INPUT, "%s: "
+                                    "/mesh/coordinates is not n x 3", r->path);
+  breach_idx *tet = rc ? NULL : breach_calloc(r->ctx, 4 * ne + 1, sizeof *tet);
+  if (!rc && !tet) rc = BREACH_ERR_NOMEM;
+  if (!rc) {
+    hid_t ds = H5Dopen2(r->file, "mesh/topology", H5P_DEFAULT);
+    hid_t space = ds >= 0 ? H5Dget_space(ds) : H5I_INVALID_HID;
+    hsize_t dims[2] = {0, 0};
+    bool ok = space >= 0 && H5Sget_simple_extent_ndims(space) == 2 &&
+              H5Sget_simple_extent_dims(space, dims, NULL) == 2 && dims[1] == 4 &&
+              (ne == 0 || H5Dread(ds, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL,
+                                  H5P_DEFAULT, tet) >= 0);
+    if (space >= 0) H5Sclose(space);
+    if (ds >= 0) H5Dclose(ds);
+    if (!ok) rc = BREACH_ERROR(r->ctx, BREACH_ERR_INPUT, "%s: /mesh/topology is "
+                               "not %zu tetrahedra", r->path, ne);
+  }
+  for (size_t e = 0; !rc && e < 4 * ne; e++)
+    if (tet[e] < 0 || (size_t)tet[e] >= nn)
+      rc = BREACH_ERROR(r->ctx, BREACH_ERR_INPUT, "%s: element %zu names node %d "
+                        "of %zu", r->path, e / 4, (int)tet[e], nn);
+  if (!rc) rc = build_slice(r, xyz, tet, nn, ne);
+  free(xyz);
+  free(tet);
+  return rc;
+}
+
 static int read_mesh(breach_results *r)
 {
   breach_ctx *ctx = r->ctx;
@@ -129,9 +331,12 @@ static int read_mesh(breach_results *r)
   BREACH_CHECK(ok == 0, ctx, BREACH_ERR_INPUT, "%s: /mesh has no dim attribute",
                r->path);
   r->dim = (int)dim;
-  BREACH_CHECK(dim == 2, ctx, BREACH_ERR_INPUT, "%s: the run has a %ldD mesh; "
-               "breach plot draws 2D meshes only (open run.xmf in ParaView "
-               "for 3D)", r->path, dim);
+  BREACH_CHECK(dim == 2 || (dim == 3 && r->slice_axis >= 0), ctx, BREACH_ERR_INPUT,
+               "%s: the run has a %ldD mesh; breach plot draws 2D meshes, or "
+               "a planar slice of a 3D one (--slice z=VALUE)", r->path, dim);
+  if (dim == 3) return read_slice(r);
+  BREACH_CHECK(r->slice_axis < 0, ctx, BREACH_ERR_INPUT, "--slice: the run "
+               "has a 2D mesh");
   double *xyz = NULL;
   size_t n_nodes = 0, cols = 0, n_elems = 0;
   BREACH_CALL(read_doubles(r, r->file, "mesh/coordinates", (size_t)-1, &n_nodes,
@@ -220,10 +425,18 @@ static int open_impl(breach_results *r, const char *dir)
 
 int breach_results_open(breach_ctx *ctx, const char *dir, breach_results **out)
 {
+  return breach_results_open_slice(ctx, dir, -1, 0, out);
+}
+
+int breach_results_open_slice(breach_ctx *ctx, const char *dir, int axis,
+                              double value, breach_results **out)
+{
   *out = NULL;
   breach_results *r = breach_calloc(ctx, 1, sizeof *r);
   if (!r) return BREACH_ERR_NOMEM;
   r->ctx = ctx;
+  r->slice_axis = axis;
+  r->slice_value = value;
   r->file = H5I_INVALID_HID;
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
@@ -243,6 +456,10 @@ void breach_results_destroy(breach_results **pr)
   if (!r) return;
   if (r->file >= 0) H5Fclose(r->file);
   breach_mesh_destroy(&r->mesh);
+  free(r->slice_a);
+  free(r->slice_b);
+  free(r->slice_w);
+  free(r->slice_parent);
   free(r->times);
   free(r->groups);
   free(r->path);
@@ -252,6 +469,20 @@ void breach_results_destroy(breach_results **pr)
 
 breach_ctx *breach_results_ctx(const breach_results *r) { return r->ctx; }
 int breach_results_dim(const breach_results *r) { return r->dim; }
+const char *breach_results_slice_text(const breach_results *r)
+{
+  return r->slice_text;
+}
+int breach_results_axis_component(const breach_results *r, int k)
+{
+  if (r->slice_axis < 0) return k;
+  return r->slice_axis == 0 ? 1 + k : r->slice_axis == 1 ? 2 * k : k;
+}
+char breach_results_axis(const breach_results *r, int k)
+{
+  if (r->slice_axis < 0) return "xy"[k];
+  return r->slice_axis == 0 ? "yz"[k] : r->slice_axis == 1 ? "xz"[k] : "xy"[k];
+}
 const struct breach_mesh *breach_results_mesh(const breach_results *r)
 {
   return r->mesh;
@@ -376,6 +607,39 @@ static void read_unit(hid_t ds, char *unit, size_t size)
   if (a >= 0) H5Aclose(a);
 }
 
+
+/* A field of the 3D mesh on the slice: node values interpolated along the
+ * cut edges, element values of the parent tetrahedron. */
+static int slice_field(breach_results *r, struct breach_result_field *f)
+{
+  const struct breach_mesh *m = r->mesh;
+  size_t nc = (size_t)f->ncomp;
+  size_t n = f->location == BREACH_LOC_NODE ? (size_t)m->n_nodes : (size_t)m->n_elems;
+  double *v = breach_calloc(r->ctx, n * nc + 1, sizeof *v);
+  if (!v) {
+    free(f->values);
+    f->values = NULL;
+    return BREACH_ERR_NOMEM;
+  }
+  for (size_t i = 0; i < n; i++)
+    for (size_t c = 0; c < nc; c++) {
+      size_t src = c;
+      double x;
+      if (f->location == BREACH_LOC_NODE) {
+        double t = r->slice_w[i];
+        x = (1 - t) * f->values[(size_t)r->slice_a[i] * nc + src] +
+            t * f->values[(size_t)r->slice_b[i] * nc + src];
+      } else {
+        x = f->values[(size_t)r->slice_parent[i] * nc + src];
+      }
+      v[i * nc + c] = x;
+    }
+  free(f->values);
+  f->values = v;
+  f->n = n;
+  return BREACH_OK;
+}
+
 static int field_impl(breach_results *r, size_t step, const char *name,
                       struct breach_result_field *f)
 {
@@ -397,14 +661,15 @@ static int field_impl(breach_results *r, size_t step, const char *name,
   BREACH_CHECK(loc == BREACH_LOC_NODE || loc == BREACH_LOC_ELEM, r->ctx,
                BREACH_ERR_INPUT, "%s: '%s' is not a node or element field",
                r->path, name);
-  size_t rows = loc == BREACH_LOC_NODE ? (size_t)r->mesh->n_nodes
-                                       : (size_t)r->mesh->n_elems;
+  bool sliced = r->slice_axis >= 0;
+  size_t rows = loc == BREACH_LOC_NODE ? (sliced ? r->src_nodes : (size_t)r->mesh->n_nodes)
+                                       : (sliced ? r->src_elems : (size_t)r->mesh->n_elems);
   size_t got = 0, cols = 0;
   BREACH_CALL(read_doubles(r, r->file, path, rows, &got, &cols, &f->values));
   f->n = rows;
   f->ncomp = (int)cols;
   f->location = (int)loc;
-  return BREACH_OK;
+  return sliced ? slice_field(r, f) : BREACH_OK;
 }
 
 int breach_results_field(breach_results *r, size_t step, const char *name,
@@ -428,7 +693,8 @@ int breach_results_particles(breach_results *r, size_t step, double **xyz,
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = BREACH_OK;
-  if (breach_h5_exists(r->file, path)) {
+  /* particles of a 3D run are not projected onto a slice */
+  if (r->slice_axis < 0 && breach_h5_exists(r->file, path)) {
     size_t rows = 0, cols = 0;
     double *v = NULL;
     rc = read_doubles(r, r->file, path, (size_t)-1, &rows, &cols, &v);

@@ -38,6 +38,7 @@ static const char plot_usage[] =
   "      --particles        particles as dots\n"
   "      --edges            element edges\n"
   "      --width PX         width of the drawing (default 800)\n"
+  "      --slice A=V        3D runs: the plane x, y or z = V [m]\n"
   "charts (from RUN_DIR/series-NAME.csv and probe-NAME.csv):\n"
   "      --series NAME      columns against t\n"
   "      --probe NAME       point probes against t; a line probe as a profile\n"
@@ -57,6 +58,8 @@ struct plot_args {
   double time;
   const char *series, *probe, *xcol, *ycols;
   long point;
+  int slice_axis;        /* -1: none */
+  double slice_value;    /* [m] */
   const char *refs[PLOT_REFS_MAX];
   size_t n_refs;
 };
@@ -123,6 +126,22 @@ static int parse_range(breach_ctx *ctx, const char *text, double *lo, double *hi
     ok = end != p && !*end && isfinite(*lo) && isfinite(*hi) && *hi > *lo;
   }
   BREACH_CHECK(ok, ctx, BREACH_ERR_INPUT, "--range '%s': LO:HI with LO < HI", text);
+  return BREACH_OK;
+}
+
+/* x=V, y=V or z=V. */
+static int parse_slice(breach_ctx *ctx, const char *text, int *axis, double *v)
+{
+  const char *axes = "xyz";
+  char *end = NULL;
+  bool ok = text[0] && strchr(axes, text[0]) && text[1] == '=';
+  if (ok) {
+    *axis = (int)(strchr(axes, text[0]) - axes);
+    *v = strtod(text + 2, &end);
+    ok = end != text + 2 && !*end && isfinite(*v);
+  }
+  BREACH_CHECK(ok, ctx, BREACH_ERR_INPUT, "--slice '%s': x=V, y=V or z=V with V "
+               "in metres", text);
   return BREACH_OK;
 }
 
@@ -251,7 +270,7 @@ static int run_plot(breach_ctx *ctx, struct plot_args *a)
   snprintf(h5, sizeof h5, "%s/run.h5", a->dir);
   breach_results *r = NULL;
   if (!chart) {
-    BREACH_CALL(breach_results_open(ctx, a->dir, &r));
+    BREACH_CALL(breach_results_open_slice(ctx, a->dir, a->slice_axis, a->slice_value, &r));
   } else if (stat(h5, &st) == 0 && breach_results_open(ctx, a->dir, &r)) {
     /* a chart needs only its CSV; run.h5 (2D) only gives the units */
     breach_error_clear(ctx);
@@ -265,7 +284,7 @@ static int run_plot(breach_ctx *ctx, struct plot_args *a)
 enum {
   OPT_EVERY = 256, OPT_CMAP, OPT_RANGE, OPT_ARROWS, OPT_CONTOUR, OPT_PARTICLES,
   OPT_EDGES, OPT_WIDTH, OPT_SERIES, OPT_PROBE, OPT_X, OPT_Y, OPT_POINT,
-  OPT_REFERENCE,
+  OPT_REFERENCE, OPT_SLICE,
 };
 
 static int parse_args(breach_ctx *ctx, int argc, char **argv, bool report,
@@ -291,6 +310,7 @@ static int parse_args(breach_ctx *ctx, int argc, char **argv, bool report,
     {"y", required_argument, NULL, OPT_Y},
     {"point", required_argument, NULL, OPT_POINT},
     {"reference", required_argument, NULL, OPT_REFERENCE},
+    {"slice", required_argument, NULL, OPT_SLICE},
     {"log", required_argument, NULL, 'l'},
     {"threads", required_argument, NULL, 't'},
     {"plugin-path", required_argument, NULL, 'P'},
@@ -300,6 +320,7 @@ static int parse_args(breach_ctx *ctx, int argc, char **argv, bool report,
   memset(a, 0, sizeof *a);
   a->field.component = -1;
   a->point = -1;
+  a->slice_axis = -1;
   bool arrows_self = false;
   int c;
   optind = 1;
@@ -349,6 +370,9 @@ static int parse_args(breach_ctx *ctx, int argc, char **argv, bool report,
       BREACH_CHECK(a->n_refs < PLOT_REFS_MAX, ctx, BREACH_ERR_INPUT,
                    "more than %d --reference files", PLOT_REFS_MAX);
       a->refs[a->n_refs++] = optarg;
+      break;
+    case OPT_SLICE:
+      BREACH_CALL(parse_slice(ctx, optarg, &a->slice_axis, &a->slice_value));
       break;
     case 'l':
       BREACH_CALL(breach_ctx_set_log_spec(ctx, optarg));

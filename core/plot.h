@@ -32,10 +32,22 @@ typedef struct breach_results breach_results;
 /* Open RUN_DIR/run.h5 read-only (also while a run writes it) and read the
  * mesh and the output times.  Errors name the directory or file. */
 int breach_results_open(breach_ctx *ctx, const char *dir, breach_results **r);
+/* The same for the planar slice axis = value (axis 0, 1, 2 for x, y, z;
+ * -1: none) of a 3D run: the mesh is then the slice's triangles in the
+ * plane of the two other axes, node fields interpolated onto it (vectors
+ * keep their x, y, z components); a 2D run with a slice is an error. */
+int breach_results_open_slice(breach_ctx *ctx, const char *dir, int axis,
+                              double value, breach_results **r);
 void breach_results_destroy(breach_results **r);
 
 breach_ctx *breach_results_ctx(const breach_results *r);
 int breach_results_dim(const breach_results *r);
+/* " on z = 0.5 m" for a slice, "" otherwise (for titles). */
+const char *breach_results_slice_text(const breach_results *r);
+/* Name of the image's horizontal (k = 0) and vertical (k = 1) axis. */
+char breach_results_axis(const breach_results *r, int k);
+/* The vector component along that axis (0, 1, 2 for x, y, z). */
+int breach_results_axis_component(const breach_results *r, int k);
 const struct breach_mesh *breach_results_mesh(const breach_results *r);
 size_t breach_results_step_count(const breach_results *r);
 double breach_results_time(const breach_results *r, size_t step); /* [s] */

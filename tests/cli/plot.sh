@@ -86,6 +86,26 @@ expect_error "unknown column" "no column 'decay_uu'.*did you mean 'decay_u'" plo
 expect_error "bad reference" "nope.csv: No such file" plot demo --probe centre --reference nope.csv
 expect_error "report of a missing directory" "run directory 'nope'" report nope
 
+# a 3D run: refused without --slice, drawn with one
+cat >cube.yaml <<'YAML'
+breach: 1
+mesh:
+  geometry:
+    dim: 3
+    size: 0.25
+    boxes:
+      - {region: box, min: [0, 0, 0], max: [2, 1, 1]}
+time: {end: 0.1 s, dt_max: 0.05 s}
+modules:
+  - {name: decay, plugin: test-decay, params: {max_dt: 0.05 s, reject_above: 1 s}}
+output: {every: 0.1 s, fields: [decay_u]}
+YAML
+"$breach" -l warn run -p none cube.yaml -o cube || fail "3D run failed"
+expect_error "3D without a slice" "3D mesh.*--slice" plot cube -F decay_u
+expect_error "slice outside the mesh" "spans z from 0 m to 1 m" plot cube -F decay_u --slice z=4
+"$breach" plot cube -F decay_u --slice y=0.5 --out slice.png >/dev/null || fail "plot --slice failed"
+is_png slice.png || fail "slice.png is not a PNG"
+
 if [ "$failures" -ne 0 ]; then
   echo "plot: $failures failure(s)"
   exit 1

@@ -335,7 +335,12 @@ static void test_bad_runs(breach_ctx *ctx, const char *tmp)
   T_OK(ctx, breach_mesh_finish(ctx, mesh));
   breach_fields *fields = NULL;
   T_OK(ctx, breach_fields_create(ctx, &fields));
+  const struct breach_field_spec g_spec = {"g", BREACH_LOC_NODE, 1, 0,
+                                           BREACH_FIELD_STATE, "m", ""};
+  T_OK(ctx, breach_fields_declare(fields, &g_spec, "test"));
   T_OK(ctx, breach_fields_allocate(fields, 4, 1, 3));
+  double *g = breach_field_data(breach_fields_find(fields, "g"), 0);
+  for (int i = 0; i < 4; i++) g[i] = x[3 * i] + x[3 * i + 1] + x[3 * i + 2];
   breach_output *out = NULL;
   snprintf(dir, sizeof dir, "%s/tet", tmp);
   T_OK(ctx, breach_output_create(ctx, dir, mesh, fields, NULL, false, &out));
@@ -343,6 +348,26 @@ static void test_bad_runs(breach_ctx *ctx, const char *tmp)
   breach_output_destroy(&out);
   T_ERR(ctx, breach_results_open(ctx, dir, &r), BREACH_ERR_INPUT, "3D mesh");
   T_CHECK(r == NULL);
+  /* the slice z = 0.25 of the tetrahedron: one triangle, on which the
+   * linear g = x + y + z is interpolated exactly */
+  T_OK(ctx, breach_results_open_slice(ctx, dir, 2, 0.25, &r));
+  if (r) {
+    const struct breach_mesh *sm = breach_results_mesh(r);
+    T_CHECK(sm->n_elems == 1 && sm->n_nodes == 3);
+    struct breach_result_field sf;
+    T_OK(ctx, breach_results_field(r, 0, "g", &sf));
+    for (breach_idx i = 0; sf.values && i < sm->n_nodes; i++)
+      T_CLOSE(sf.values[i], sm->x[2 * i] + sm->x[2 * i + 1] + 0.25, 1e-12);
+    free(sf.values);
+    T_CHECK(breach_results_axis(r, 0) == 'x' && breach_results_axis(r, 1) == 'y');
+    struct breach_field_plot opt = {.field = "g", .component = -1};
+    cairo_surface_t *s = NULL;
+    T_OK(ctx, breach_field_plot_render(r, 0, &opt, &s, NULL));
+    if (s) cairo_surface_destroy(s);
+    breach_results_destroy(&r);
+  }
+  T_ERR(ctx, breach_results_open_slice(ctx, dir, 2, 2.0, &r), BREACH_ERR_INPUT,
+        "spans z from 0 m to 1 m");
   breach_fields_destroy(&fields);
   breach_mesh_destroy(&mesh);
 }
