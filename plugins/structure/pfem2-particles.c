@@ -539,7 +539,8 @@ int pfem2_particles_setup(struct pfem2 *s)
                        sizeof *s->elem_acc);
   s->node_vel = calloc((size_t)m->n_nodes * (size_t)dim, sizeof *s->node_vel);
   s->node_h = calloc((size_t)m->n_nodes, sizeof *s->node_h);
-  BREACH_CHECK(s->lattice && s->elem_ptr && s->elem_count && s->scratch &&
+  s->node_h_scratch = calloc((size_t)m->n_nodes, sizeof *s->node_h_scratch);
+  BREACH_CHECK(s->node_h_scratch && s->lattice && s->elem_ptr && s->elem_count && s->scratch &&
                s->elem_acc && s->node_vel && s->node_h, s->ctx,
                BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
   pfem2_lattice_build(dim, level, s->lattice);
@@ -561,6 +562,7 @@ void pfem2_particles_destroy(struct pfem2 *s)
   free(s->elem_acc);
   free(s->node_vel);
   free(s->node_h);
+  free(s->node_h_scratch);
 }
 
 void pfem2_particles_update(struct pfem2 *s, const double *u_new,

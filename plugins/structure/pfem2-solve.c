@@ -375,7 +375,12 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->law_mu = calloc((size_t)m->n_elems, sizeof *s->law_mu);
   s->node_weight = calloc((size_t)m->n_nodes, sizeof *s->node_weight);
   s->elem_penr = calloc((size_t)m->n_elems, sizeof *s->elem_penr);
-  BREACH_CHECK(s->elem_penr && s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
+  s->fixed_step = calloc(nd, 1);
+  s->fixed_step_value = calloc(nd, sizeof *s->fixed_step_value);
+  s->elem_active = calloc((size_t)m->n_elems, 1);
+  s->node_active = calloc((size_t)m->n_nodes, 1);
+  BREACH_CHECK(s->fixed_step && s->fixed_step_value && s->elem_active &&
+               s->node_active && s->elem_penr && s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
                s->slip_nn && s->diag_pos && s->elem_mu && s->law_elems &&
                s->law_rate && s->law_pressure && s->law_mu && s->node_weight,
                s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
@@ -426,6 +431,10 @@ void pfem2_solve_destroy(struct pfem2 *s)
   free(s->law_mu);
   free(s->node_weight);
   free(s->elem_penr);
+  free(s->fixed_step);
+  free(s->fixed_step_value);
+  free(s->elem_active);
+  free(s->node_active);
 }
 
 /* ---- nonlinear step ---- */
@@ -612,6 +621,50 @@ static const double *external_force(struct pfem2 *s)
   return f;
 }
 
+/* The elements solved this step: those holding rockfill and air_layers
+ * layers of air elements around them (node neighbours).  The nodes of no
+ * solved element are held at u = 0, p = 0. */
+static void mark_active(struct pfem2 *s, const double *phase)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int nv = s->nv, B = s->dim + 1;
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    const breach_idx *c = elem_nodes(m, e);
+    bool rock = s->air_layers < 0;
+    for (int k = 0; k < nv; k++) rock = rock || phase[c[k]] < 0;
+    s->elem_active[e] = rock;
+  }
+  for (int layer = 0; layer <= s->air_layers; layer++) {
+    memset(s->node_active, 0, (size_t)m->n_nodes);
+    for (breach_idx e = 0; e < m->n_elems; e++)
+      if (s->elem_active[e])
+        for (int k = 0; k < nv; k++) s->node_active[elem_nodes(m, e)[k]] = 1;
+    if (layer == s->air_layers) break;
+    bool grew = false;
+    for (breach_idx e = 0; e < m->n_elems; e++) {
+      if (s->elem_active[e]) continue;
+      const breach_idx *c = elem_nodes(m, e);
+      for (int k = 0; k < nv && !s->elem_active[e]; k++)
+        if (s->node_active[c[k]]) s->elem_active[e] = 2; /* this layer */
+      grew = grew || s->elem_active[e];
+    }
+    if (!grew) break;
+  }
+  breach_idx n_active = 0;
+  for (breach_idx e = 0; e < m->n_elems; e++) n_active += s->elem_active[e] != 0;
+  s->solved_share = m->n_elems ? (double)n_active / (double)m->n_elems : 1.0;
+  const size_t nd = (size_t)m->n_nodes * (size_t)B;
+  memcpy(s->fixed_step, s->fixed, nd);
+  memcpy(s->fixed_step_value, s->fixed_value, nd * sizeof *s->fixed_value);
+  for (breach_idx n = 0; n < m->n_nodes; n++) {
+    if (s->node_active[n] || s->air_layers < 0) continue;
+    for (int k = 0; k < B; k++) {
+      s->fixed_step[(size_t)n * (size_t)B + (size_t)k] = 1;
+      s->fixed_step_value[(size_t)n * (size_t)B + (size_t)k] = 0.0;
+    }
+  }
+}
+
 static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
                               const double *fext)
 {
@@ -624,6 +677,7 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
   breach_csr_zero(s->A);
   memset(s->rhs, 0, (size_t)m->n_nodes * (size_t)B * sizeof *s->rhs);
   for (breach_idx e = 0; e < m->n_elems; e++) {
+    if (!s->elem_active[e]) continue;
     element_system(s, e, dt, phase, pi, fext, Ke, fe, &enr);
     breach_csr_scatter(s->A, s->map, e, Ke);
     const breach_idx *c = elem_nodes(m, e);
@@ -641,7 +695,8 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
     if (any == 0) continue;
     for (int k = 0; k < dim * dim; k++) s->A->val[pos[k]] += SLIP_PENALTY * big * nn[k];
   }
-  int rc = breach_csr_dirichlet(s->ctx, s->A, s->fixed, s->fixed_value, s->rhs);
+  int rc = breach_csr_dirichlet(s->ctx, s->A, s->fixed_step,
+                                s->fixed_step_value, s->rhs);
   breach_timer_stop(s->t_assemble);
   BREACH_CALL(rc);
   breach_timer_start(s->t_solve);
@@ -670,7 +725,7 @@ static void recover_enrichment(struct pfem2 *s, double dt, const double *phase,
       rock = rock || phase[c[k]] < 0;
       air = air || phase[c[k]] >= 0;
     }
-    if (!rock || !air) continue;
+    if (!rock || !air || !s->elem_active[e]) continue;
     element_system(s, e, dt, phase, pi, fext, Ke, fe, &enr);
     if (!enr.on) continue;
     double rx = 0;
@@ -692,6 +747,7 @@ int pfem2_solve_step(struct pfem2 *s, double t, double dt)
     s->sol[n * B + (size_t)dim] = p[n];
   }
   const double *fext = external_force(s);
+  mark_active(s, phase);
   double g = 0, hmin = INFINITY;
   for (int d = 0; d < dim; d++) g += s->gravity[d] * s->gravity[d];
   for (breach_idx e = 0; e < m->n_elems; e++) hmin = fmin(hmin, m->elem_hmin[e]);
@@ -776,7 +832,7 @@ void pfem2_solve_project_residual(struct pfem2 *s, double dt)
       }
     double *a = acc + (size_t)e * (size_t)stride;
     memset(a, 0, (size_t)stride * sizeof *a);
-    for (int q = 0; q < cut.n; q++) {
+    for (int q = 0; q < cut.n && s->elem_active[e]; q++) {
       const int ph = cut.phase[q];
       const double rho = s->density[ph];
       const double w = tau_of(dt, mu[ph], rho, m->elem_hmin[e]) / rho;

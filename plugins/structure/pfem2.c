@@ -60,8 +60,16 @@ static const struct breach_param pfem2_params[] = {
   {"pic", BREACH_PARAM_DOUBLE, "1", "0.05", 0, 1, 0, NULL, 0,
    "share of the PIC update in the particle velocity (0: pure FLIP as the "
    "reference); a little damps particle noise FLIP never dissipates"},
+  {"air_layers", BREACH_PARAM_INT, NULL, "-1", -1, 1000000, 0, NULL, 0,
+   "layers of air elements solved around the rockfill, the air beyond held "
+   "at rest with p = 0 (the band's edge is an open boundary); -1: every "
+   "element, as the reference"},
   {"reseed", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "refill elements the flow leaves with too few particles"},
+  {"volume_correction", BREACH_PARAM_BOOL, NULL, "false", 0, 0, 0, NULL, 0,
+   "shift the projected phase by the constant that restores the initial "
+   "rockfill volume (at most a quarter of the phase range); off by default: "
+   "on the coarse settlement it moved the 40 deg slope from 37 to 32 deg"},
   {"failure_threshold", BREACH_PARAM_DOUBLE, "m", "0.03504", 0, INFINITY,
    BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
    "displacement of a rockfill particle counted as failure (D50 of the "
@@ -188,6 +196,8 @@ static int pfem2_create(void *state, const struct breach_env *env)
   s->max_failures = (int)breach_param_int(p, "max_failures");
   s->pic = breach_param_double(p, "pic");
   s->reseed = breach_param_bool(p, "reseed");
+  s->air_layers = (int)breach_param_int(p, "air_layers");
+  s->volume_correction = breach_param_bool(p, "volume_correction");
   s->threshold = breach_param_double(p, "failure_threshold");
   size_t len = 0;
   const double *g = breach_param_vector(p, "gravity", &len);
@@ -291,6 +301,31 @@ static int pfem2_stable_dt(void *state, double t, double *dt)
   return BREACH_OK;
 }
 
+/* [1] largest shift of the phase (range [-1, 1]) the volume correction may
+ * apply: the interface moves by up to a quarter of the smoothed band, never
+ * creating rockfill away from it */
+#define MAX_PHASE_SHIFT 0.5
+/* bisection steps for the shift: 2^-30 of the range */
+#define SHIFT_ITERATIONS 30
+
+/* Volume correction: phase - c with the constant c that gives the initial
+ * rockfill volume (the projection smooths the colour function and
+ * reseeding at the surface drifts; the particles keep their phase). */
+static void correct_volume(struct pfem2 *s, double *phase)
+{
+  const breach_idx n = s->mesh->n_nodes;
+  double *trial = s->node_h_scratch;
+  double lo = -MAX_PHASE_SHIFT, hi = MAX_PHASE_SHIFT;
+  for (int it = 0; it < SHIFT_ITERATIONS; it++) {
+    double c = 0.5 * (lo + hi);
+    for (breach_idx i = 0; i < n; i++) trial[i] = phase[i] - c;
+    if (pfem2_rock_volume(s, trial) < s->rock_volume0) lo = c;
+    else hi = c;
+  }
+  s->phase_shift = 0.5 * (lo + hi);
+  for (breach_idx i = 0; i < n; i++) phase[i] -= s->phase_shift;
+}
+
 static int pfem2_advance(void *state, double t, double dt)
 {
   struct pfem2 *s = state;
@@ -312,6 +347,7 @@ static int pfem2_advance(void *state, double t, double dt)
   breach_timer_start(s->t_project);
   memcpy(s->node_vel, u, nu * sizeof *u);
   pfem2_particles_project(s, s->node_vel, phase);
+  if (s->volume_correction) correct_volume(s, phase);
   breach_timer_stop(s->t_project);
 
   rc = pfem2_solve_step(s, t, dt);
@@ -378,9 +414,9 @@ static int pfem2_accept(void *state, double t)
     }
     vmax = fmax(vmax, sqrt(sp));
   }
-  static const double solved_share = 1.0; /* every element is solved */
+  s->solved_sum += s->solved_share;
   const double row[] = {t, s->last_dt, (double)s->iterations, s->change,
-                        (double)s->p.n, s->rock_volume, vmax, solved_share,
+                        (double)s->p.n, s->rock_volume, vmax, s->solved_share,
                         failure_advance(s)};
   return breach_series_row(s->series, row);
 }
@@ -388,7 +424,7 @@ static int pfem2_accept(void *state, double t)
 static int pfem2_save(void *state, breach_checkpoint *cp)
 {
   const struct pfem2 *s = state;
-  const double v[2] = {s->rock_volume0, s->rock_volume};
+  const double v[3] = {s->rock_volume0, s->rock_volume, s->solved_sum};
   const long c[4] = {s->steps, s->total_iterations, s->reseeded, s->removed};
   BREACH_CALL(breach_checkpoint_put(cp, "volume", v, sizeof v));
   return breach_checkpoint_put(cp, "counters", c, sizeof c);
@@ -397,7 +433,7 @@ static int pfem2_save(void *state, breach_checkpoint *cp)
 static int pfem2_load(void *state, breach_checkpoint *cp)
 {
   struct pfem2 *s = state;
-  double v[2];
+  double v[3];
   long c[4];
   size_t bytes = sizeof v;
   BREACH_CALL(breach_checkpoint_get(cp, "volume", v, &bytes));
@@ -405,6 +441,7 @@ static int pfem2_load(void *state, breach_checkpoint *cp)
   BREACH_CALL(breach_checkpoint_get(cp, "counters", c, &bytes));
   s->rock_volume0 = v[0];
   s->rock_volume = v[1];
+  s->solved_sum = v[2];
   s->steps = c[0];
   s->total_iterations = c[1];
   s->reseeded = c[2];
@@ -418,11 +455,12 @@ static void pfem2_report(void *state)
   breach_log(s->ctx, BREACH_LOG_INFO, s->env->name, "%ld steps, %.2f "
              "nonlinear iterations per step, %ld particles, %ld reseeded, %ld "
              "removed, rockfill volume %.6g (%+.3f %% of the initial), "
-             "elements solved 100 %%", s->steps,
+             "%.1f %% of the elements solved on average", s->steps,
              s->steps ? (double)s->total_iterations / (double)s->steps : 0.0,
              (long)breach_fields_particle_count(s->env->fields), s->reseeded,
              s->removed, s->rock_volume,
-             s->rock_volume0 > 0 ? 100.0 * (s->rock_volume / s->rock_volume0 - 1.0) : 0.0);
+             s->rock_volume0 > 0 ? 100.0 * (s->rock_volume / s->rock_volume0 - 1.0) : 0.0,
+             s->steps ? 100.0 * s->solved_sum / (double)s->steps : 100.0);
 }
 
 static void pfem2_destroy(void *state)

@@ -65,6 +65,8 @@ struct pfem2 {
   int max_failures;         /* consecutive rejected steps before giving up */
   double pic;               /* [1] PIC share of the particle update */
   bool reseed;
+  bool volume_correction;
+  double phase_shift;       /* [1] of the last volume correction */
   double threshold;         /* [m] displacement counted as failure */
   double toe[3];            /* [m] toe point of the failure advance */
   bool has_toe;
@@ -88,6 +90,7 @@ struct pfem2 {
   double *elem_acc;         /* n_elems * nv * PFEM2_MOMENTS(dim): projection
                                moments (also scratch of the solve) */
   double *node_h;           /* [m] n_nodes: length scale of the node's patch */
+  double *node_h_scratch;   /* n_nodes: trial phase of the volume correction */
   double substep;           /* [1] element fraction per convection sub-step */
   double *node_vel;         /* n_nodes * dim: projected particle velocity */
   double *lattice;          /* n_lattice * nv barycentric seed points */
@@ -99,8 +102,15 @@ struct pfem2 {
   struct breach_csr_map *map;
   breach_solver *solver;
   double *rhs, *sol, *prev; /* n_nodes * (dim + 1) */
-  unsigned char *fixed;     /* per dof: Dirichlet */
+  unsigned char *fixed;     /* per dof: Dirichlet from the scene */
   double *fixed_value;
+  unsigned char *fixed_step;/* per dof: the scene's and the inactive nodes' */
+  double *fixed_step_value;
+  unsigned char *elem_active; /* n_elems: solved this step (the air band) */
+  unsigned char *node_active; /* n_nodes */
+  int air_layers;           /* air elements solved around the rockfill */
+  double solved_share;      /* [1] elements solved in the last step */
+  double solved_sum;        /* sum of solved_share over accepted steps */
   double *slip_nn;          /* n_nodes * dim * dim: sum of n n^T of slip faces */
   breach_idx *diag_pos;     /* n_nodes * dim * dim: positions in A->val */
   double *elem_mu;          /* n_elems: rockfill apparent viscosity [Pa s] */

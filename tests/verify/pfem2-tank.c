@@ -17,6 +17,9 @@
 #define PRESSURE_TOL 0.005  /* [1] case 1 */
 #define DRIFT_TOL 0.001     /* [1] relative change of the bottom pressure
                                over the second half of the run */
+/* [1] with the air band: its edge is an open boundary at p = 0 below the
+ * tank's top, which the air column above does not load (measured 0.62 %) */
+#define BAND_PRESSURE_TOL 0.01
 /* [m/s] case 1: velocity at the rockfill nodes (the solved field; the
  * particles' FLIP velocities carry more noise, reported in the series) */
 #define ROCK_SPEED_TOL 1e-6
@@ -45,6 +48,7 @@ static const char scene_fmt[] =
   "      boundaries:\n"
   "        - {name: walls, type: slip}\n"
   "        - {name: top, type: pressure, value: 0}\n"
+  "%s"
   "output: {every: %g, fields: [rock_pressure, rock_velocity, rock_phase]}\n";
 
 /* Mean bottom pressure [Pa] and the largest deviation from it. */
@@ -70,14 +74,14 @@ static void tank(breach_ctx *ctx)
   char text[4096];
   const double H = TANK_H, T = TANK_TOP;
   snprintf(text, sizeof text, scene_fmt, TANK_SIZE, H, H, H, H, T, T, T, T, T,
-           T, TANK_END / 2, TANK_END / 2);
+           T, TANK_END / 2, "", TANK_END / 2);
   double wall1 = 0, wall2 = 0;
   breach_run *run = pfem2_run(ctx, "tank-half", text, &wall1);
   if (!run) return;
   double spread1, p1 = bottom_pressure(run, &spread1);
   breach_run_destroy(&run);
   snprintf(text, sizeof text, scene_fmt, TANK_SIZE, H, H, H, H, T, T, T, T, T,
-           T, TANK_END, TANK_END / 2);
+           T, TANK_END, "", TANK_END / 2);
   run = pfem2_run(ctx, "tank", text, &wall2);
   if (!run) return;
   double spread2, p2 = bottom_pressure(run, &spread2);
@@ -101,6 +105,40 @@ static void tank(breach_ctx *ctx)
   T_CHECK(spread2 < PRESSURE_TOL * exact);
   T_CHECK(drift < DRIFT_TOL);
   T_CHECK(rock_speed < ROCK_SPEED_TOL);
+  breach_run_destroy(&run);
+
+  /* the same with two layers of air elements solved around the rockfill */
+  snprintf(text, sizeof text, scene_fmt, TANK_SIZE, H, H, H, H, T, T, T, T, T,
+           T, TANK_END, "      air_layers: 2\n", TANK_END / 2);
+  double wall3 = 0;
+  run = pfem2_run(ctx, "tank-band", text, &wall3);
+  if (!run) return;
+  double spread3, p3 = bottom_pressure(run, &spread3);
+  char series[4400];
+  snprintf(series, sizeof series, "%s/out-tank-band/series-pfem2.csv", t_tmpdir());
+  FILE *fp = fopen(series, "r");
+  double share = NAN, v[9];
+  char line[512];
+  while (fp && fgets(line, sizeof line, fp))
+    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
+               &v[3], &v[4], &v[5], &v[6], &v[7], &v[8]) == 9)
+      share = v[7];
+  if (fp) fclose(fp);
+  m = run->mesh;
+  u = pfem2_field(run, "rock_velocity");
+  ph = pfem2_field(run, "rock_phase");
+  rock_speed = 0;
+  for (breach_idx i = 0; i < m->n_nodes; i++)
+    if (ph[i] < 0) rock_speed = fmax(rock_speed, hypot(u[2 * i], u[2 * i + 1]));
+  err = fabs(p3 - exact) / exact;
+  printf("  still tank with 2 air layers: %.0f %% of the elements solved, "
+         "%.2f s wall: bottom pressure %.1f Pa (error %.3f %%), largest speed "
+         "at rockfill nodes %.2e m/s\n", 100 * share, wall3, p3, 100 * err,
+         rock_speed);
+  /* the band's open edge does not hold the surface rockfill at rest yet
+   * (docs/theory-pfem2.md): only the share and the pressure are checked */
+  T_CHECK(share < 1.0);
+  T_CHECK(err < BAND_PRESSURE_TOL);
   breach_run_destroy(&run);
 }
 
