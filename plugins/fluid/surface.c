@@ -12,6 +12,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Correcting sweeps after the outward pass of the re-distancing: two
+ * reach the element-wise solution for fronts crossing a layer obliquely. */
+#define FLUID_REDIST_SWEEPS 2
+
 /* RK4 stage fractions and weights (as in the momentum step). */
 static const double LS_C[3] = {0.5, 0.5, 1.0};
 static const double LS_W[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
@@ -159,52 +163,100 @@ void fluid_levelset_convect(struct fluid *f, const double *u,
   }
 }
 
+/* [m] distance at x_i from the known values dk at the m points xk (m <= 3)
+ * spanning a sub-simplex with x_i, such that the linear interpolant has
+ * |grad d| = 1 within it: with E = [x_k - x_i], Q = (E^T E)^-1 and
+ * delta = dk - d 1, delta^T Q delta = 1.  The larger root when it is
+ * causal (not below the known values) and upwind (the front comes from
+ * within the sub-simplex), else +inf. */
+static double eikonal_subsimplex(int dim, const double *xi, const double *xk,
+                                 const double *dk, int m)
+{
+  double G[3][3], Q[3][3];
+  for (int a = 0; a < m; a++)
+    for (int b = 0; b < m; b++) {
+      double s = 0;
+      for (int c = 0; c < dim; c++)
+        s += (xk[a * dim + c] - xi[c]) * (xk[b * dim + c] - xi[c]);
+      G[a][b] = s;
+    }
+  double det;
+  if (m == 1) {
+    det = G[0][0];
+    Q[0][0] = 1 / det;
+  } else if (m == 2) {
+    det = G[0][0] * G[1][1] - G[0][1] * G[1][0];
+    Q[0][0] = G[1][1] / det;
+    Q[1][1] = G[0][0] / det;
+    Q[0][1] = Q[1][0] = -G[0][1] / det;
+  } else {
+    det = G[0][0] * (G[1][1] * G[2][2] - G[1][2] * G[2][1]) -
+          G[0][1] * (G[1][0] * G[2][2] - G[1][2] * G[2][0]) +
+          G[0][2] * (G[1][0] * G[2][1] - G[1][1] * G[2][0]);
+    for (int r = 0; r < 3; r++)
+      for (int c = 0; c < 3; c++) {
+        int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3,
+            c2 = (r + 2) % 3;
+        Q[r][c] = (G[r1][c1] * G[r2][c2] - G[r1][c2] * G[r2][c1]) / det;
+      }
+  }
+  if (!(det > 0)) return INFINITY;
+  double qa = 0, qb = 0, qc = -1, dmax = -INFINITY;
+  for (int a = 0; a < m; a++) {
+    dmax = fmax(dmax, dk[a]);
+    for (int b = 0; b < m; b++) {
+      qa += Q[a][b];
+      qb -= 2 * Q[a][b] * dk[b];
+      qc += dk[a] * Q[a][b] * dk[b];
+    }
+  }
+  double disc = qb * qb - 4 * qa * qc;
+  if (disc < 0 || qa <= 0) return INFINITY;
+  double root = (-qb + sqrt(disc)) / (2 * qa);
+  if (root < dmax) return INFINITY;
+  /* upwind: the front must reach x_i from inside the sub-simplex, i.e.
+   * -grad d = -E Q delta is a non-negative combination of the edges */
+  for (int a = 0; a < m; a++) {
+    double mu = 0;
+    for (int b = 0; b < m; b++) mu += Q[a][b] * (dk[b] - root);
+    if (mu > 0) return INFINITY;
+  }
+  return root;
+}
+
 /* [m] eikonal update of node i from the known nodes of element el; +inf
- * when no node of el is known.  The larger root of |grad d| = 1 over the
- * element when all other nodes are known and the root is causal (not below
- * them); otherwise the nearest known node plus the distance to it (which
- * also covers a negative discriminant, where the front reaches the element
- * too obliquely for a planar solution). */
+ * when no node of el is known.  The smallest causal solution of
+ * |grad d| = 1 over the sub-simplices of the element that join i to its
+ * known nodes (all of them, then pairs, then single edges), so that a
+ * front reaching the element obliquely, where the full solution has a
+ * negative discriminant, still gives a value. */
 static double eikonal(const struct fluid *f, breach_idx el, breach_idx i,
                       const double *dist, const unsigned char *known)
 {
   const struct breach_mesh *m = f->mesh;
   const int d = f->dim, nv = d + 1;
   const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
-  double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM];
-  fluid_element_gradients(m, el, grad);
-  double A[FLUID_MAX_DIM] = {0}, bvec[FLUID_MAX_DIM] = {0};
-  double best = INFINITY, dmax = 0;
+  double xk[FLUID_MAX_DIM * FLUID_MAX_DIM], dk[FLUID_MAX_DIM];
   int nk = 0;
-  const double *xi = m->x + (size_t)i * (size_t)d;
   for (int k = 0; k < nv; k++) {
-    const double *gk = grad + (size_t)k * (size_t)d;
-    if (v[k] == i) {
-      for (int a = 0; a < d; a++) bvec[a] = gk[a];
-      continue;
-    }
-    if (!known[v[k]]) continue;
-    nk++;
-    const double *xk = m->x + (size_t)v[k] * (size_t)d;
-    double r = 0;
-    for (int a = 0; a < d; a++) {
-      A[a] += dist[v[k]] * gk[a];
-      r += (xi[a] - xk[a]) * (xi[a] - xk[a]);
-    }
-    best = fmin(best, dist[v[k]] + sqrt(r));
-    dmax = fmax(dmax, dist[v[k]]);
+    if (v[k] == i || !known[v[k]]) continue;
+    for (int a = 0; a < d; a++) xk[nk * d + a] = m->x[(size_t)v[k] * (size_t)d + (size_t)a];
+    dk[nk++] = dist[v[k]];
   }
-  if (nk < d) return best;
-  double qa = 0, qb = 0, qc = -1;
-  for (int a = 0; a < d; a++) {
-    qa += bvec[a] * bvec[a];
-    qb += 2 * A[a] * bvec[a];
-    qc += A[a] * A[a];
+  const double *xi = m->x + (size_t)i * (size_t)d;
+  double best = INFINITY;
+  /* every non-empty subset of the known nodes, as a bit mask */
+  for (unsigned mask = 1; mask < (1u << nk); mask++) {
+    double sx[FLUID_MAX_DIM * FLUID_MAX_DIM], sd[FLUID_MAX_DIM];
+    int ms = 0;
+    for (int k = 0; k < nk; k++) {
+      if (!(mask & (1u << k))) continue;
+      for (int a = 0; a < d; a++) sx[ms * d + a] = xk[k * d + a];
+      sd[ms++] = dk[k];
+    }
+    best = fmin(best, eikonal_subsimplex(d, xi, sx, sd, ms));
   }
-  double disc = qb * qb - 4 * qa * qc;
-  if (disc < 0) return best;
-  double root = (-qb + sqrt(disc)) / (2 * qa);
-  return root >= dmax ? fmin(root, best) : best;
+  return best;
 }
 
 void fluid_redistance(struct fluid *f, double *phi)
@@ -245,6 +297,7 @@ void fluid_redistance(struct fluid *f, double *phi)
   for (breach_idx i = 0; i < f->n; i++)
     if (known[i]) f->queue[nq++] = i;
   if (nq == 0) return;
+  const breach_idx seeds = nq;
   breach_idx start = 0;
   while (start < nq) {
     breach_idx end = nq;
@@ -272,6 +325,16 @@ void fluid_redistance(struct fluid *f, double *phi)
     }
     start = end;
   }
+  /* A node reached in graph layer k may lie in elements whose other nodes
+   * are in layer k too; its first value came from fewer known nodes and
+   * can be too large.  Sweeps in layer order with every node known let
+   * such values fall to the element-wise solution (values only decrease). */
+  for (int sweep = 0; sweep < FLUID_REDIST_SWEEPS; sweep++)
+    for (breach_idx q = seeds; q < nq; q++) {
+      breach_idx i = f->queue[q];
+      for (breach_idx e = m->n2e_ptr[i]; e < m->n2e_ptr[i + 1]; e++)
+        dist[i] = fmin(dist[i], eikonal(f, m->n2e[e], i, dist, known));
+    }
   for (breach_idx i = 0; i < f->n; i++)
     if (isfinite(dist[i])) phi[i] = phi[i] < 0 ? -dist[i] : dist[i];
 }

@@ -96,10 +96,63 @@ static void half_porous(breach_ctx *ctx)
   breach_run_destroy(&run);
 }
 
+/* The same tank in 3D: the one implementation with dim = 3. */
+static void tank3d(breach_ctx *ctx)
+{
+  const double depth = 0.4;
+  breach_run *run = fluid_run(ctx, "tank3d",
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 3\n"
+    "    size: 0.07\n"
+    "    boxes:\n"
+    "      - {region: tank, min: [0, 0, 0], max: [0.6, 0.4, 0.6]}\n"
+    "    boundaries:\n"
+    "      - {name: bottom, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
+    "      - {name: x0, plane: {point: [0, 0, 0], normal: [1, 0, 0]}}\n"
+    "      - {name: x1, plane: {point: [0.6, 0, 0], normal: [1, 0, 0]}}\n"
+    "      - {name: y0, plane: {point: [0, 0, 0], normal: [0, 1, 0]}}\n"
+    "      - {name: y1, plane: {point: [0, 0.4, 0], normal: [0, 1, 0]}}\n"
+    "time: {end: 2, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - plugin: fluid-levelset\n"
+    "    params:\n"
+    "      initial: {level: 0.4 m}\n"
+    "      boundaries:\n"
+    "        - {name: bottom, type: slip}\n"
+    "        - {name: x0, type: slip}\n"
+    "        - {name: x1, type: slip}\n"
+    "        - {name: y0, type: slip}\n"
+    "        - {name: y1, type: slip}\n");
+  if (!run) return;
+  double err = 0;
+  for (int k = 0; k <= 4; k++)
+    for (int l = 1; l <= 7; l++) {
+      double x[3] = {0.05 + 0.125 * k, 0.2, 0.05 * l};
+      double p = fluid_sample(run, "water_pressure", 0, x);
+      err = fmax(err, fabs(p - RHO_G * (depth - x[2])));
+    }
+  const double *u = breach_field_data(breach_fields_find(run->fields, "water_velocity"), 0);
+  const double *phi = breach_field_data(breach_fields_find(run->fields, "water_level_set"), 0);
+  double speed = 0;
+  for (breach_idx i = 0; i < run->mesh->n_nodes; i++)
+    if (phi[i] < 0)
+      speed = fmax(speed, sqrt(u[3 * i] * u[3 * i] + u[3 * i + 1] * u[3 * i + 1] +
+                               u[3 * i + 2] * u[3 * i + 2]));
+  printf("  3D tank: max |p - rho g h| = %.2f Pa = %.3f %% of rho g h; max "
+         "wet speed %.2e m/s after 2 s\n", err, 100 * err / (RHO_G * depth),
+         speed);
+  T_CHECK(err < TANK_TOL * RHO_G * depth);
+  T_CHECK(speed < TANK_SPURIOUS);
+  breach_run_destroy(&run);
+}
+
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
   tank(ctx);
+  tank3d(ctx);
   half_porous(ctx);
   breach_ctx_destroy(&ctx);
   return t_done("verify/fluid-tank");
