@@ -816,6 +816,18 @@ static int probe_impl(breach_ctx *ctx, breach_results *r, struct breach_csv *csv
   /* x axis: t (history), s (distance along the points), x, y or z */
   bool profile = p.line;
   size_t xaxis = 3;
+  /* a line along one coordinate axis is drawn against that coordinate */
+  if (p.line && csv->n_rows >= p.n_points) {
+    size_t varying = 0, which = 3;
+    for (size_t a = 0; a < p.n_coord; a++) {
+      const double *col = csv->v + p.coord[a] * csv->n_rows;
+      if (col[0] != col[p.n_points - 1]) {
+        varying++;
+        which = a;
+      }
+    }
+    if (varying == 1) xaxis = which;
+  }
   if (xcol) {
     static const char *const names[] = {"t", "s", "x", "y", "z"};
     size_t k = 0;

@@ -566,10 +566,10 @@ static int render_impl(breach_ctx *ctx, breach_results *r, size_t step,
     snprintf(what, sizeof what, " %s",
              opt->component < 3 && f->ncomp <= 3 ? (const char *[]){"x", "y", "z"}[opt->component]
                                                  : "component");
-  snprintf(label, sizeof label, "%s%s%s%s%s", opt->field, what,
-           f->unit[0] && strcmp(f->unit, "1") ? " [" : "",
-           f->unit[0] && strcmp(f->unit, "1") ? f->unit : "",
-           f->unit[0] && strcmp(f->unit, "1") ? "]" : "");
+  /* the title names the field; the bar carries its unit (none for "1") */
+  bool unit = f->unit[0] && strcmp(f->unit, "1") != 0;
+  snprintf(label, sizeof label, "%s%s%s", unit ? "[" : "", unit ? f->unit : "",
+           unit ? "]" : "");
   draw_bar(cr, fr, label);
   if (arrow_max > 0) arrow_key(cr, fr, arrow_max, arrow_len, arrow_unit);
   char title[256];
