@@ -54,8 +54,18 @@ static int porous_update(struct fluid *f, const double *u, const double *us)
   const struct breach_resistance_result out = {.secant = f->por_sec};
   int rc = breach_resistance_eval(f->law, &in, &out);
   if (rc) {
+    /* the law names its batch point; say which node that is */
     char why[FLUID_MESSAGE_BYTES];
     snprintf(why, sizeof why, "%s", breach_error_message(f->ctx));
+    const char *at = strstr(why, "at point ");
+    unsigned long k;
+    if (at && sscanf(at, "at point %lu", &k) == 1 && k < (unsigned long)f->n_porous) {
+      const breach_idx i = f->porous[k];
+      const double *x = f->mesh->x + (size_t)i * (size_t)d;
+      return BREACH_ERROR(f->ctx, rc, "%s: %s; the point is node %ld at (%g, "
+                          "%g%s)", f->name, why, (long)i, x[0], x[1],
+                          d == 3 ? ", ..." : "");
+    }
     return BREACH_ERROR(f->ctx, rc, "%s: %s", f->name, why);
   }
   for (breach_idx q = 0; q < f->n_porous; q++)

@@ -77,7 +77,8 @@ int main(void)
         "      materials: [{region: water, porosity: 0.4, diameter: 0.03}]\n");
   T_CHECK(rc < 0);
   const char *msg = breach_error_message(ctx);
-  T_CHECK_MSG(strstr(msg, "fluid-levelset") && strstr(msg, "NaN"),
+  T_CHECK_MSG(strstr(msg, "fluid-levelset") && strstr(msg, "NaN") &&
+              strstr(msg, "the point is node"),
               "NaN from the law not reported: %s", msg);
   printf("  expected error: %s\n", msg);
   breach_ctx_destroy(&ctx);
