@@ -7,6 +7,7 @@
 
 #define SETTLE_H 0.1        /* [m] coarse mesh of the case */
 #define SETTLE_END 2.0      /* [s] the collapse is over after about 1 s */
+#define SETTLE_DT_MAX 0.01  /* [s] the module's dt_max in the scene */
 #define SETTLE_TOL 6.0      /* [deg] what the coarse mesh reaches (30 deg: -5.3) */
 
 int main(void)
@@ -17,10 +18,12 @@ int main(void)
     struct slope_result r;
     if (slope_run(ctx, SETTLE_H, phis[k], SETTLE_END, &r)) continue;
     printf("  settlement phi = %g deg, h = %g m: %ld elements, %ld particles, "
-           "%ld steps, %.2f s wall: slope %.1f deg (error %+.1f deg)\n",
-           phis[k], SETTLE_H, r.elements, r.particles, r.steps, r.wall,
-           r.angle_deg, r.angle_deg - phis[k]);
+           "%ld steps (smallest %.2g s), %.2f s wall: slope %.1f deg (error "
+           "%+.1f deg)\n", phis[k], SETTLE_H, r.elements, r.particles,
+           r.steps, r.dt_min, r.wall, r.angle_deg, r.angle_deg - phis[k]);
     T_CHECK(fabs(r.angle_deg - phis[k]) < SETTLE_TOL);
+    /* the particle Courant limit shortens the step while the slope moves */
+    T_CHECK(r.dt_min < 0.75 * SETTLE_DT_MAX);
   }
   breach_ctx_destroy(&ctx);
   return t_done("pfem2-settlement");

@@ -25,6 +25,7 @@ struct slope_result {
   long elements, particles, steps;
   double iterations;      /* nonlinear iterations per step */
   double volume_change;   /* [1] relative change of the rockfill volume */
+  double dt_min;          /* [s] smallest accepted step */
 };
 
 /* Surface height of the rockfill per column of width dx from the
@@ -123,6 +124,7 @@ static int slope_run(breach_ctx *ctx, double h, double phi, double t_end,
   r->steps = run->clock.steps;
   r->iterations = NAN;
   r->volume_change = NAN;
+  r->dt_min = NAN;
   breach_run_destroy(&run);
   /* iterations per step and the volume change from the module's series */
   char path[4400], line[512];
@@ -130,12 +132,14 @@ static int slope_run(breach_ctx *ctx, double h, double phi, double t_end,
   FILE *fp = fopen(path, "r");
   if (!fp) return BREACH_OK;
   double its = 0, v0 = NAN, v1 = NAN;
+  r->dt_min = INFINITY;
   long rows = 0;
   while (fgets(line, sizeof line, fp)) {
     double v[9];
     if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1],
                &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8]) != 9) continue;
     its += v[2];
+    r->dt_min = fmin(r->dt_min, v[1]);
     if (!rows) v0 = v[5];
     v1 = v[5];
     rows++;
