@@ -411,8 +411,10 @@ static int parse_probe(breach_output *out, struct probe *p,
                        const breach_snode *node)
 {
   breach_ctx *ctx = out->ctx;
+  /* reference and reference_label are read by breach_plot_copy_references */
   static const char *const keys[] = {"name", "points", "line", "fields",
-                                     "every", NULL};
+                                     "every", "reference", "reference_label",
+                                     NULL};
   BREACH_CHECK(breach_snode_kind(node) == BREACH_SNODE_MAP, ctx,
                BREACH_ERR_INPUT, "%s: output.probes: expected a map "
                "{name: .., points: [..] or line: {..}, fields: [..]}",

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ctx.h"
 #include "plot.h"
@@ -39,6 +40,14 @@
 #define CHART_LINES_MAX 64
 /* Most columns of a CSV file. */
 #define CSV_COLS_MAX 4096
+/* Reference files on one chart: the plot command's --reference files
+ * (PLOT_REFS_MAX in plot.c) and the one the scene names for a probe. */
+#define CHART_REFS_MAX 9
+/* Longest reference path and column name. */
+#define REF_PATH_MAX 4096
+#define REF_COL_MAX 128
+/* [bytes] buffer of a file copy. */
+#define REF_COPY_CHUNK 65536
 
 /* Okabe and Ito's colour-blind safe qualitative palette (2008). */
 static const double palette[][3] = {
@@ -482,7 +491,7 @@ struct chart_data {
   double *owned[CHART_LINES_MAX * 2];
   size_t n_owned;
   size_t n_lines;
-  struct breach_csv refs[8];
+  struct breach_csv refs[CHART_REFS_MAX];
   size_t n_refs;
 };
 
@@ -507,29 +516,54 @@ static struct breach_chart_line *add_line(breach_ctx *ctx, struct chart_data *d)
   return l;
 }
 
-/* --reference FILE or FILE:XCOL,YCOL: measured points as markers. */
-static int add_reference(breach_ctx *ctx, struct chart_data *d, const char *spec)
+/* FILE or FILE:XCOL,YCOL split into the file and the two column names
+ * ("" when not given). */
+static void split_reference(const char *spec, char *path, size_t path_size,
+                            char xc[REF_COL_MAX], char yc[REF_COL_MAX])
 {
-  BREACH_CHECK(d->n_refs < sizeof d->refs / sizeof d->refs[0], ctx,
-               BREACH_ERR_INPUT, "too many --reference files");
-  char path[4096], xc[128] = "", yc[128] = "";
-  snprintf(path, sizeof path, "%s", spec);
+  snprintf(path, path_size, "%s", spec);
+  xc[0] = yc[0] = '\0';
   char *colon = strrchr(path, ':');
   if (colon && strchr(colon, ',')) {
     *colon = '\0';
     char *comma = strchr(colon + 1, ',');
     *comma = '\0';
-    snprintf(xc, sizeof xc, "%s", colon + 1);
-    snprintf(yc, sizeof yc, "%s", comma + 1);
+    snprintf(xc, REF_COL_MAX, "%s", colon + 1);
+    snprintf(yc, REF_COL_MAX, "%s", comma + 1);
   }
-  struct breach_csv *csv = &d->refs[d->n_refs];
+}
+
+/* Read a reference file and pick its x and y columns (the first two when
+ * xc, yc are ""); errors name the file and line or the columns. */
+static int read_reference(breach_ctx *ctx, const char *path, const char *xc,
+                          const char *yc, struct breach_csv *csv, size_t *cx,
+                          size_t *cy)
+{
   BREACH_CALL(breach_csv_read(ctx, path, csv));
-  d->n_refs++;
+  *cx = 0;
+  *cy = 1;
+  int rc = xc[0] ? breach_csv_column(ctx, csv, xc, cx) : BREACH_OK;
+  if (!rc && yc[0]) rc = breach_csv_column(ctx, csv, yc, cy);
+  if (!rc && csv->n_cols < 2)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: a reference file has two "
+                      "columns, x and y", path);
+  if (!rc && csv->n_rows == 0)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: no data rows", path);
+  if (rc) breach_csv_free(csv);
+  return rc;
+}
+
+/* Measured points as markers from columns xc, yc of the file at path,
+ * labelled `label` (NULL: the file name and the y column). */
+static int add_reference(breach_ctx *ctx, struct chart_data *d, const char *path,
+                         const char *xc, const char *yc, const char *label)
+{
+  BREACH_CHECK(d->n_refs < CHART_REFS_MAX, ctx, BREACH_ERR_INPUT,
+               "too many --reference files");
+  struct breach_csv *csv = &d->refs[d->n_refs];
   size_t cx = 0, cy = 1;
-  if (xc[0]) BREACH_CALL(breach_csv_column(ctx, csv, xc, &cx));
-  if (yc[0]) BREACH_CALL(breach_csv_column(ctx, csv, yc, &cy));
-  BREACH_CHECK(csv->n_cols >= 2, ctx, BREACH_ERR_INPUT, "%s: a reference file "
-               "has two columns, x and y", path);
+  BREACH_CALL(read_reference(ctx, path, xc, yc, csv, &cx, &cy));
+  d->n_refs++;
   struct breach_chart_line *l = add_line(ctx, d);
   if (!l) return BREACH_ERR_INPUT;
   l->x = csv->v + cx * csv->n_rows;
@@ -537,23 +571,169 @@ static int add_reference(breach_ctx *ctx, struct chart_data *d, const char *spec
   l->n = csv->n_rows;
   l->markers = true;
   const char *base = strrchr(path, '/');
-  snprintf(d->labels[d->n_lines - 1], sizeof d->labels[0], "%.80s (%.60s)",
-           base ? base + 1 : path, csv->names[cy]);
+  if (label)
+    snprintf(d->labels[d->n_lines - 1], sizeof d->labels[0], "%s", label);
+  else
+    snprintf(d->labels[d->n_lines - 1], sizeof d->labels[0], "%.80s (%.60s)",
+             base ? base + 1 : path, csv->names[cy]);
+  return BREACH_OK;
+}
+
+/* --reference FILE or FILE:XCOL,YCOL. */
+static int add_reference_spec(breach_ctx *ctx, struct chart_data *d,
+                              const char *spec)
+{
+  char path[REF_PATH_MAX], xc[REF_COL_MAX], yc[REF_COL_MAX];
+  split_reference(spec, path, sizeof path, xc, yc);
+  return add_reference(ctx, d, path, xc, yc, NULL);
+}
+
+/* The entry of probe `name` in the scene's output.probes, or NULL. */
+static const breach_snode *scene_probe(const breach_snode *output,
+                                       const char *name)
+{
+  const breach_snode *probes = output ? breach_snode_get(output, "probes") : NULL;
+  if (!probes || breach_snode_kind(probes) != BREACH_SNODE_SEQ) return NULL;
+  for (size_t i = 0; i < breach_snode_size(probes); i++) {
+    const breach_snode *p = breach_snode_at(probes, i);
+    const breach_snode *n = breach_snode_kind(p) == BREACH_SNODE_MAP
+                                ? breach_snode_get(p, "name") : NULL;
+    if (n && breach_snode_text(n) && strcmp(breach_snode_text(n), name) == 0)
+      return p;
+  }
+  return NULL;
+}
+
+/* The legend text of a scene reference: reference_label, or the file name
+ * as the scene gives it. */
+static void reference_label(const breach_snode *probe, const char *path,
+                            char *buf, size_t size)
+{
+  const breach_snode *l = breach_snode_get(probe, "reference_label");
+  const char *base = strrchr(path, '/');
+  /* a longer label is cut to the legend's buffer */
+  snprintf(buf, size, "%.*s", (int)size - 1,
+           l && breach_snode_text(l) ? breach_snode_text(l) : base ? base + 1 : path);
+}
+
+/* The reference the run's scene names for probe `name`: its copy
+ * dir/reference-NAME.csv with the scene's columns and label.  No scene.yaml
+ * (an older run) or no reference: nothing is added. */
+static int add_scene_reference(breach_ctx *ctx, struct chart_data *d,
+                               const char *dir, const char *name)
+{
+  char path[REF_PATH_MAX];
+  snprintf(path, sizeof path, "%s/scene.yaml", dir);
+  if (access(path, F_OK) != 0) return BREACH_OK;
+  breach_scene *scene = NULL;
+  BREACH_CALL(breach_scene_load(ctx, path, &scene));
+  const breach_snode *root = breach_scene_root(scene);
+  const breach_snode *probe =
+      scene_probe(root ? breach_snode_get(root, "output") : NULL, name);
+  const breach_snode *ref = probe ? breach_snode_get(probe, "reference") : NULL;
+  int rc = BREACH_OK;
+  if (ref && breach_snode_text(ref)) {
+    char file[REF_PATH_MAX], xc[REF_COL_MAX], yc[REF_COL_MAX], label[160];
+    split_reference(breach_snode_text(ref), file, sizeof file, xc, yc);
+    reference_label(probe, file, label, sizeof label);
+    snprintf(path, sizeof path, "%s/reference-%s.csv", dir, name);
+    rc = add_reference(ctx, d, path, xc, yc, label);
+  }
+  breach_scene_destroy(&scene);
+  return rc;
+}
+
+/* Copy the bytes of file `from` to `to`. */
+static int copy_file(breach_ctx *ctx, const char *from, const char *to)
+{
+  FILE *in = fopen(from, "rb");
+  BREACH_CHECK(in, ctx, BREACH_ERR_IO, "cannot read %s: %s", from, strerror(errno));
+  FILE *out = fopen(to, "wb");
+  if (!out) {
+    int e = errno;
+    fclose(in);
+    return BREACH_ERROR(ctx, BREACH_ERR_IO, "cannot write %s: %s", to, strerror(e));
+  }
+  char buf[REF_COPY_CHUNK];
+  size_t n;
+  bool ok = true;
+  while (ok && (n = fread(buf, 1, sizeof buf, in)) > 0) ok = fwrite(buf, 1, n, out) == n;
+  ok = ok && !ferror(in);
+  fclose(in);
+  if (fclose(out) != 0) ok = false;
+  BREACH_CHECK(ok, ctx, BREACH_ERR_IO, "cannot copy %s to %s: %s", from, to,
+               strerror(errno));
+  return BREACH_OK;
+}
+
+/* Check one probe's reference and copy it into dir. */
+static int copy_reference(breach_ctx *ctx, const breach_snode *probe,
+                          const char *scene_dir, const char *dir)
+{
+  const breach_snode *name = breach_snode_get(probe, "name");
+  const breach_snode *ref = breach_snode_get(probe, "reference");
+  const breach_snode *label = breach_snode_get(probe, "reference_label");
+  const char *pname = name ? breach_snode_text(name) : NULL;
+  if (!pname) return BREACH_OK; /* the output section reports it */
+  BREACH_CHECK(!label || (ref && breach_snode_text(label)), ctx, BREACH_ERR_INPUT,
+               "%s: probe '%s': reference_label is the legend text of a "
+               "reference file (give reference: FILE.csv)",
+               breach_snode_where(label), pname);
+  if (!ref) return BREACH_OK;
+  const char *spec = breach_snode_text(ref);
+  BREACH_CHECK(spec && spec[0], ctx, BREACH_ERR_INPUT, "%s: probe '%s': "
+               "reference is a CSV file name, FILE.csv or FILE.csv:XCOL,YCOL",
+               breach_snode_where(ref), pname);
+  char file[REF_PATH_MAX], xc[REF_COL_MAX], yc[REF_COL_MAX], path[2 * REF_PATH_MAX];
+  split_reference(spec, file, sizeof file, xc, yc);
+  if (file[0] == '/')
+    snprintf(path, sizeof path, "%s", file);
+  else
+    snprintf(path, sizeof path, "%s/%s", scene_dir, file);
+  BREACH_CHECK(access(path, R_OK) == 0, ctx, BREACH_ERR_INPUT, "%s: probe '%s': "
+               "cannot read reference '%s': %s", breach_snode_where(ref), pname,
+               file, strerror(errno));
+  struct breach_csv csv;
+  size_t cx, cy;
+  int rc = read_reference(ctx, path, xc, yc, &csv, &cx, &cy);
+  if (rc) {
+    char why[512];
+    snprintf(why, sizeof why, "%s", breach_error_message(ctx));
+    breach_error_clear(ctx);
+    return BREACH_ERROR(ctx, rc, "%s: probe '%s': reference '%s': %s",
+                        breach_snode_where(ref), pname, file, why);
+  }
+  breach_csv_free(&csv);
+  char to[REF_PATH_MAX];
+  snprintf(to, sizeof to, "%s/reference-%s.csv", dir, pname);
+  return copy_file(ctx, path, to);
+}
+
+int breach_plot_copy_references(breach_ctx *ctx, const breach_snode *output,
+                                const char *scene_dir, const char *dir)
+{
+  const breach_snode *probes = output ? breach_snode_get(output, "probes") : NULL;
+  if (!probes || breach_snode_kind(probes) != BREACH_SNODE_SEQ) return BREACH_OK;
+  for (size_t i = 0; i < breach_snode_size(probes); i++) {
+    const breach_snode *p = breach_snode_at(probes, i);
+    if (breach_snode_kind(p) == BREACH_SNODE_MAP)
+      BREACH_CALL(copy_reference(ctx, p, scene_dir, dir));
+  }
   return BREACH_OK;
 }
 
 static int finish_chart(breach_ctx *ctx, struct chart_data *d, const char *title,
                         const char *xlabel, const char *ylabel,
                         const char *const *refs, size_t n_refs, int width,
-                        cairo_surface_t **image)
+                        cairo_surface_t **image, struct breach_chart_frame *frame)
 {
-  for (size_t i = 0; i < n_refs; i++) BREACH_CALL(add_reference(ctx, d, refs[i]));
+  for (size_t i = 0; i < n_refs; i++) BREACH_CALL(add_reference_spec(ctx, d, refs[i]));
   struct breach_chart c = {
     .title = title, .xlabel = xlabel, .ylabel = ylabel, .lines = d->lines,
     .n_lines = d->n_lines, .width = width,
     .height = width > 0 ? width * CHART_H / CHART_W : 0,
   };
-  return breach_chart_render(ctx, &c, image, NULL);
+  return breach_chart_render(ctx, &c, image, frame);
 }
 
 static void y_label(breach_results *r, const struct breach_csv *csv,
@@ -626,7 +806,7 @@ static int series_impl(breach_ctx *ctx, breach_results *r, struct breach_csv *cs
   snprintf(title, sizeof title, "series %s", name);
   column_label(r, csv->names[cx], xl, sizeof xl);
   y_label(r, csv, cols, n, yl, sizeof yl);
-  return finish_chart(ctx, d, title, xl, yl, refs, n_refs, width, image);
+  return finish_chart(ctx, d, title, xl, yl, refs, n_refs, width, image, NULL);
 }
 
 int breach_plot_series_chart(breach_ctx *ctx, breach_results *r, const char *dir,
@@ -804,10 +984,11 @@ static int probe_profile(breach_ctx *ctx, const struct breach_csv *csv,
 }
 
 static int probe_impl(breach_ctx *ctx, breach_results *r, struct breach_csv *csv,
-                      struct chart_data *d, const char *name, const char *xcol,
-                      const char *ycols, long point, bool time_set, double t,
-                      const char *const *refs, size_t n_refs, int width,
-                      cairo_surface_t **image)
+                      struct chart_data *d, const char *dir, const char *name,
+                      const char *xcol, const char *ycols, long point,
+                      bool time_set, double t, const char *const *refs,
+                      size_t n_refs, int width, cairo_surface_t **image,
+                      struct breach_chart_frame *frame)
 {
   struct probe_layout p;
   BREACH_CALL(probe_layout(ctx, csv, &p));
@@ -857,14 +1038,16 @@ static int probe_impl(breach_ctx *ctx, breach_results *r, struct breach_csv *csv
     snprintf(title, sizeof title, "probe %s", name);
     column_label(r, "t", xl, sizeof xl);
   }
-  return finish_chart(ctx, d, title, xl, yl, refs, n_refs, width, image);
+  BREACH_CALL(add_scene_reference(ctx, d, dir, name));
+  return finish_chart(ctx, d, title, xl, yl, refs, n_refs, width, image, frame);
 }
 
 int breach_plot_probe_chart(breach_ctx *ctx, breach_results *r, const char *dir,
                             const char *name, const char *xcol,
                             const char *ycols, long point, bool time_set,
                             double t, const char *const *refs, size_t n_refs,
-                            int width, cairo_surface_t **image)
+                            int width, cairo_surface_t **image,
+                            struct breach_chart_frame *frame)
 {
   *image = NULL;
   char path[4096];
@@ -872,8 +1055,8 @@ int breach_plot_probe_chart(breach_ctx *ctx, breach_results *r, const char *dir,
   struct breach_csv csv;
   BREACH_CALL(breach_csv_read(ctx, path, &csv));
   struct chart_data *d = breach_calloc(ctx, 1, sizeof *d);
-  int rc = d ? probe_impl(ctx, r, &csv, d, name, xcol, ycols, point, time_set,
-                          t, refs, n_refs, width, image)
+  int rc = d ? probe_impl(ctx, r, &csv, d, dir, name, xcol, ycols, point,
+                          time_set, t, refs, n_refs, width, image, frame)
              : BREACH_ERR_NOMEM;
   if (d) chart_data_free(d);
   free(d);

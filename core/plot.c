@@ -250,7 +250,7 @@ static int plot_chart(breach_ctx *ctx, breach_results *r, struct plot_args *a,
   else
     BREACH_CALL(breach_plot_probe_chart(ctx, r, a->dir, a->probe, a->xcol,
                                         a->ycols, a->point, a->time_set, a->time,
-                                        a->refs, a->n_refs, width, &s));
+                                        a->refs, a->n_refs, width, &s, NULL));
   int rc = breach_plot_write_png(ctx, s, out);
   cairo_surface_destroy(s);
   if (!rc) printf("%s\n", out);

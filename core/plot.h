@@ -205,11 +205,21 @@ int breach_plot_series_chart(breach_ctx *ctx, breach_results *r,
                              const char *xcol, const char *ycols,
                              const char *const *refs, size_t n_refs,
                              int width, cairo_surface_t **image);
+/* A probe's chart also shows the reference file the run's scene names for
+ * it (dir/reference-NAME.csv, see breach_plot_copy_references); frame, if
+ * not NULL, receives where the data landed. */
 int breach_plot_probe_chart(breach_ctx *ctx, breach_results *r,
                             const char *dir, const char *name,
                             const char *xcol, const char *ycols, long point,
                             bool time_set, double t,
                             const char *const *refs, size_t n_refs,
-                            int width, cairo_surface_t **image);
+                            int width, cairo_surface_t **image,
+                            struct breach_chart_frame *frame);
+/* Check the reference files that the probes of the scene's `output` section
+ * name (`reference: FILE.csv[:XCOL,YCOL]`, relative to scene_dir) and copy
+ * each into dir/reference-NAME.csv for the report.  Errors are one line
+ * with the scene location. */
+int breach_plot_copy_references(breach_ctx *ctx, const breach_snode *output,
+                                const char *scene_dir, const char *dir);
 
 #endif

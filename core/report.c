@@ -278,7 +278,7 @@ static int section_csv(breach_ctx *ctx, FILE *f, breach_results *r,
                                                 NULL, 0, REPORT_CHART_W, &s)
                      : breach_plot_probe_chart(ctx, r, dir, names[i], NULL, NULL,
                                                -1, false, 0, NULL, 0,
-                                               REPORT_CHART_W, &s);
+                                               REPORT_CHART_W, &s, NULL);
     char caption[256];
     snprintf(caption, sizeof caption, "%s-%s.csv", series ? "series" : "probe",
              names[i]);

@@ -511,6 +511,10 @@ static int open_run(breach_run *run, const char *scene_path,
     rc = breach_output_create(ctx, dir, run->mesh, run->fields, output,
                               o->overwrite, &run->out);
   }
+  /* the probes' reference files, checked also by `breach check` */
+  if (!rc)
+    rc = breach_plot_copy_references(ctx, output, breach_scene_dir(run->scene),
+                                     dir);
   /* the scene as run, for `breach report` */
   if (!rc && !o->check_only)
     rc = breach_report_copy_scene(ctx, scene_path, dir);

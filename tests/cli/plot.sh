@@ -86,6 +86,40 @@ expect_error "unknown column" "no column 'decay_uu'.*did you mean 'decay_u'" plo
 expect_error "bad reference" "nope.csv: No such file" plot demo --probe centre --reference nope.csv
 expect_error "report of a missing directory" "run directory 'nope'" report nope
 
+# a scene naming a reference file for its line probe: copied into the run
+# directory, overlaid by the report and by plot --probe; bad references
+# stop the run at setup with the scene location
+mkdir flume
+printf '# measured\nx,head\n0.2,1.1\n0.8,0.9\n' >flume/measured.csv
+printf 'x,head\n0,1\n1,z\n' >flume/bad.csv
+flume_scene() { # REFERENCE
+  sed -e 's/^    - name: centre$/    - name: floor/' \
+      -e "s|^      points: \[\[0.5, 0.5\]\]$|      line: {from: [0.05, 0.05], to: [0.95, 0.05], n: 11}\\
+      reference: $1\\
+      reference_label: measured head|" \
+      "${BREACH_SOURCE_ROOT:?}/examples/demo/scene.yaml"
+}
+flume_scene measured.csv:x,head >flume/scene.yaml
+"$breach" -l warn run -p none flume/scene.yaml -o flume-run >/dev/null ||
+  fail "run with a probe reference failed"
+cmp -s flume/measured.csv flume-run/reference-floor.csv ||
+  fail "the run did not copy the reference to reference-floor.csv"
+"$breach" report flume-run >/dev/null || fail "report with a probe reference failed"
+grep -q 'alt="probe-floor.csv"' flume-run/report.html || fail "report has no floor probe"
+"$breach" plot flume-run --probe floor --out floor.png >/dev/null &&
+  "$breach" plot flume-run --probe floor --reference ref.csv --out floor2.png >/dev/null ||
+  fail "plot --probe with the scene's reference failed"
+cmp -s floor.png floor2.png && fail "--reference added nothing to the scene's reference"
+flume_scene nope.csv >flume/nope.yaml
+flume_scene bad.csv >flume/bad.yaml
+flume_scene measured.csv:x,hed >flume/col.yaml
+expect_error "missing reference" "nope.yaml:[0-9]+:[0-9]+: probe 'floor': cannot read reference 'nope.csv': No such file" \
+  run -p none flume/nope.yaml -o flume-nope
+expect_error "malformed reference" "bad.yaml:[0-9]+:[0-9]+: probe 'floor': reference 'bad.csv': .*bad.csv:3: expected 2 numbers" \
+  run -p none flume/bad.yaml -o flume-bad
+expect_error "unknown reference column" "col.yaml:[0-9]+:[0-9]+: probe 'floor': reference 'measured.csv': .*no column 'hed'.*did you mean 'head'" \
+  run -p none flume/col.yaml -o flume-col
+
 # a 3D run: refused without --slice, drawn with one
 cat >cube.yaml <<'YAML'
 breach: 1

@@ -9,18 +9,27 @@
 #include "mesh.h"
 #include "output.h"
 #include "plot.h"
+#include "scene.h"
 #include "test.h"
 
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 /* Colour tolerance per channel: the map is interpolated linearly in RGB
  * inside each sub-triangle and the image is 8 bits per channel. */
 #define COLOUR_TOL (6.0 / 255.0)
 /* [px] the contour may sit half a line width off the exact row. */
 #define ROW_TOL 1.5
+/* [px] half the side of the window searched for a reference marker's ring
+ * (radius 4 px, plus antialiasing). */
+#define MARKER_WIN 6
+/* Channel sum below which a pixel counts as the markers' black ink, and
+ * above which as background (white is 3). */
+#define INK_MAX 1.2
+#define PAPER_MIN 2.7
 
 /* [Pa] a linear field (exact on any triangulation), shifted by t. */
 static double f_at(double x, double y, double t) { return x + 2 * y + t; }
@@ -240,19 +249,19 @@ static void test_chart(breach_ctx *ctx, const char *dir)
                "t,point,x,y,f\n0,0,0,0,1\n0,1,0.5,0,2\n0,2,1,0,3\n"
                "1,0,0,0,2\n1,1,0.5,0,3\n1,2,1,0,4\n");
   T_OK(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
-                                    true, 0.9, NULL, 0, 0, &s));
+                                    true, 0.9, NULL, 0, 0, &s, NULL));
   if (s) cairo_surface_destroy(s);
   T_OK(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", "t", "f", 2,
-                                    false, 0, NULL, 0, 0, &s));
+                                    false, 0, NULL, 0, 0, &s, NULL));
   if (s) cairo_surface_destroy(s);
   T_ERR(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
-                                     true, 7.0, NULL, 0, 0, &s),
+                                     true, 7.0, NULL, 0, 0, &s, NULL),
         BREACH_ERR_INPUT, "--time 7 s is outside the samples");
   T_ERR(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", "t", NULL, 5,
-                                     false, 0, NULL, 0, 0, &s),
+                                     false, 0, NULL, 0, 0, &s, NULL),
         BREACH_ERR_INPUT, "--point 5");
   T_ERR(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", "w", NULL, -1,
-                                     false, 0, NULL, 0, 0, &s),
+                                     false, 0, NULL, 0, 0, &s, NULL),
         BREACH_ERR_INPUT, "against t, s");
   t_write_file(dir, "series-bad.csv", "t,a\n0,1\n1,x\n");
   T_ERR(ctx, breach_plot_series_chart(ctx, NULL, dir, "bad", NULL, NULL, NULL,
@@ -312,6 +321,153 @@ static void test_report(breach_ctx *ctx, const char *dir)
   T_CHECK((int)pw == w && (int)ph == h && w > 100 && h > 100);
   T_ERR(ctx, breach_report_write(ctx, "/nonexistent/run", path), BREACH_ERR_IO,
         "run directory '/nonexistent/run'");
+}
+
+/* The darkest pixel's channel sum in the window around (px, py). */
+static double darkest(cairo_surface_t *s, double px, double py)
+{
+  double least = 3;
+  for (int dy = -MARKER_WIN; dy <= MARKER_WIN; dy++)
+    for (int dx = -MARKER_WIN; dx <= MARKER_WIN; dx++) {
+      double rgb[3];
+      pixel(s, px + dx, py + dy, rgb);
+      least = fmin(least, rgb[0] + rgb[1] + rgb[2]);
+    }
+  return least;
+}
+
+/* The probe file's scene with a reference (the `REF` placeholder). */
+static const char *reference_scene(const char *ref, char *buf, size_t size)
+{
+  snprintf(buf, size,
+           "output:\n"
+           "  probes:\n"
+           "    - name: floor\n"
+           "      line: {from: [0, 0], to: [1, 0], n: 3}\n"
+           "      fields: [f]\n"
+           "      reference: %s\n"
+           "      reference_label: measured head\n", ref);
+  return buf;
+}
+
+static int copy_refs(breach_ctx *ctx, const char *text, const char *scene_dir,
+                     const char *dir)
+{
+  breach_scene *scene = NULL;
+  int rc = breach_scene_parse(ctx, "scene.yaml", text, strlen(text), &scene);
+  if (!rc)
+    rc = breach_plot_copy_references(ctx, breach_snode_get(breach_scene_root(scene),
+                                                           "output"),
+                                     scene_dir, dir);
+  breach_scene_destroy(&scene);
+  return rc;
+}
+
+/* A reference file named by the scene: copied into the run directory at
+ * setup, drawn as black open circles at its points on the probe's chart
+ * (with and without it the chart differs there), and in the report; bad
+ * references are one-line errors at the scene location. */
+static void test_scene_reference(breach_ctx *ctx, const char *tmp, const char *dir)
+{
+  char sdir[8192], text[1024], path[8192 + 64];
+  snprintf(sdir, sizeof sdir, "%s/scene", tmp);
+  mkdir(sdir, 0755);
+  /* off the profile f = 2 + 2 x of t = 1 in probe-floor.csv */
+  const double mx[2] = {0.25, 0.75}, my[2] = {3.8, 2.2};
+  t_write_file(sdir, "measured.csv",
+               "# pressure head along the floor\n# x [m], head [Pa]\n"
+               "x,other,head\n0.25,9,3.8\n0.75,9,2.2\n");
+  t_write_file(sdir, "bad.csv", "x,head\n0,1\n1,z\n");
+  const char *spec = "measured.csv:x,head";
+  T_OK(ctx, copy_refs(ctx, reference_scene(spec, text, sizeof text), sdir, dir));
+  snprintf(path, sizeof path, "%s/reference-floor.csv", dir);
+  T_CHECK(access(path, R_OK) == 0);
+
+  cairo_surface_t *plain = NULL, *with = NULL;
+  struct breach_chart_frame f0, f1;
+  T_OK(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
+                                    false, 0, NULL, 0, 0, &plain, &f0));
+  /* the run's copy of the scene is how the chart finds the reference */
+  t_write_file(dir, "scene.yaml", text);
+  T_OK(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
+                                    false, 0, NULL, 0, 0, &with, &f1));
+  for (int k = 0; plain && with && k < 2; k++) {
+    double px0 = f0.left + (mx[k] - f0.xmin) / (f0.xmax - f0.xmin) * f0.w;
+    double py0 = f0.top + (f0.ymax - my[k]) / (f0.ymax - f0.ymin) * f0.h;
+    double px1 = f1.left + (mx[k] - f1.xmin) / (f1.xmax - f1.xmin) * f1.w;
+    double py1 = f1.top + (f1.ymax - my[k]) / (f1.ymax - f1.ymin) * f1.h;
+    double ink = darkest(with, px1, py1), blank = darkest(plain, px0, py0);
+    T_CHECK_MSG(ink < INK_MAX, "no marker at reference point %d: darkest %g", k, ink);
+    T_CHECK_MSG(blank > PAPER_MIN, "without the reference, point %d is not "
+                "background: %g", k, blank);
+    double rgb[3];
+    pixel(with, px1, py1, rgb);
+    T_CHECK_MSG(rgb[0] + rgb[1] + rgb[2] > PAPER_MIN, "marker %d is not open", k);
+  }
+
+  /* the report's chart of the probe is this chart at the report's width */
+  snprintf(path, sizeof path, "%s/report.html", dir);
+  T_OK(ctx, breach_report_write(ctx, dir, path));
+  FILE *fh = fopen(path, "rb");
+  static char html[1 << 22];
+  size_t n = fh ? fread(html, 1, sizeof html - 1, fh) : 0;
+  if (fh) fclose(fh);
+  html[n] = '\0';
+  const char *cap = strstr(html, "alt=\"probe-floor.csv\"");
+  const char *data = cap ? strstr(cap, "data:image/png;base64,") : NULL;
+  T_CHECK(data != NULL);
+  static unsigned char png[1 << 21];
+  size_t len = data ? unbase64(data + strlen("data:image/png;base64,"), png,
+                               sizeof png) : 0;
+  snprintf(path, sizeof path, "%s/report-floor.png", tmp);
+  FILE *pf = len ? fopen(path, "wb") : NULL;
+  if (pf) {
+    fwrite(png, 1, len, pf);
+    fclose(pf);
+  }
+  cairo_surface_t *rep = pf ? cairo_image_surface_create_from_png(path) : NULL;
+  T_CHECK(rep && cairo_surface_status(rep) == CAIRO_STATUS_SUCCESS);
+  cairo_surface_t *at = NULL;
+  struct breach_chart_frame fr;
+  if (rep && cairo_surface_status(rep) == CAIRO_STATUS_SUCCESS)
+    T_OK(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
+                                      false, 0, NULL, 0,
+                                      cairo_image_surface_get_width(rep), &at, &fr));
+  for (int k = 0; at && k < 2; k++) {
+    double px = fr.left + (mx[k] - fr.xmin) / (fr.xmax - fr.xmin) * fr.w;
+    double py = fr.top + (fr.ymax - my[k]) / (fr.ymax - fr.ymin) * fr.h;
+    T_CHECK_MSG(darkest(rep, px, py) < INK_MAX, "no marker %d in the report", k);
+  }
+  if (at) cairo_surface_destroy(at);
+  if (rep) cairo_surface_destroy(rep);
+  if (plain) cairo_surface_destroy(plain);
+  if (with) cairo_surface_destroy(with);
+
+  T_ERR(ctx, copy_refs(ctx, reference_scene("nope.csv", text, sizeof text), sdir, dir),
+        BREACH_ERR_INPUT, "scene.yaml:6:18: probe 'floor': cannot read reference "
+        "'nope.csv': No such file or directory");
+  T_ERR(ctx, copy_refs(ctx, reference_scene("bad.csv", text, sizeof text), sdir, dir),
+        BREACH_ERR_INPUT, "bad.csv:3: expected 2 numbers");
+  T_ERR(ctx, copy_refs(ctx, reference_scene("measured.csv:x,hed", text, sizeof text),
+                       sdir, dir),
+        BREACH_ERR_INPUT, "scene.yaml:6:18: probe 'floor': reference "
+        "'measured.csv': ");
+  T_ERR(ctx, copy_refs(ctx, reference_scene("measured.csv:x,hed", text, sizeof text),
+                       sdir, dir),
+        BREACH_ERR_INPUT, "no column 'hed' (did you mean 'head'?");
+  T_ERR(ctx, copy_refs(ctx, "output:\n  probes:\n    - {name: floor, reference_label: x}\n",
+                       sdir, dir),
+        BREACH_ERR_INPUT, "scene.yaml:3:38: probe 'floor': reference_label");
+  /* a reference the run directory lost is an error, not a silent omission */
+  t_write_file(dir, "scene.yaml", reference_scene(spec, text, sizeof text));
+  snprintf(path, sizeof path, "%s/reference-floor.csv", dir);
+  unlink(path);
+  cairo_surface_t *s = NULL;
+  T_ERR(ctx, breach_plot_probe_chart(ctx, NULL, dir, "floor", NULL, NULL, -1,
+                                     false, 0, NULL, 0, 0, &s, NULL),
+        BREACH_ERR_IO, "reference-floor.csv: No such file");
+  snprintf(path, sizeof path, "%s/scene.yaml", dir);
+  unlink(path);
 }
 
 static void test_bad_runs(breach_ctx *ctx, const char *tmp)
@@ -387,6 +543,7 @@ int main(void)
   }
   test_chart(ctx, dir);
   test_report(ctx, dir);
+  test_scene_reference(ctx, tmp, dir);
   test_bad_runs(ctx, tmp);
   double rgb[3];
   breach_cmap_eval(BREACH_CMAP_VIRIDIS, 0.0, rgb);
