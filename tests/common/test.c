@@ -1,5 +1,7 @@
 #include "test.h"
 
+#include "run.h"
+
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -107,6 +109,33 @@ const char *t_write_file(const char *dir, const char *name, const char *text)
   }
   fclose(f);
   return b;
+}
+
+breach_run *t_run_scene(breach_ctx *ctx, const char *name, const char *text,
+                        double *wall)
+{
+  const char *dir = t_tmpdir();
+  char file[256], out[4200];
+  snprintf(file, sizeof file, "%s.yaml", name);
+  const char *scene = t_write_file(dir, file, text);
+  snprintf(out, sizeof out, "%s/out-%s", dir, name);
+  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
+                                 .output_dir = out,
+                                 .progress = BREACH_PROGRESS_NONE};
+  breach_run *run = NULL;
+  if (breach_run_open(ctx, scene, &o, &run)) {
+    t_fail(__FILE__, __LINE__, "open %s: %s", name, breach_error_message(ctx));
+    return NULL;
+  }
+  double t0 = breach_wtime();
+  int rc = breach_run_execute(run);
+  if (wall) *wall = breach_wtime() - t0;
+  if (rc) {
+    t_fail(__FILE__, __LINE__, "run %s: %s", name, breach_error_message(ctx));
+    breach_run_destroy(&run);
+    return NULL;
+  }
+  return run;
 }
 
 int t_done(const char *name)

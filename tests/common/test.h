@@ -54,6 +54,12 @@ const char *t_source(const char *relpath);
 const char *t_tmpdir(void);
 /* Write `text` to dir/name and return the path (static buffer, 8 ways). */
 const char *t_write_file(const char *dir, const char *name, const char *text);
+/* Write `text` as name.yaml into the test's temporary directory, open and
+ * execute it with its output in out-<name>.  NULL after a failure, which is
+ * recorded; *wall (may be NULL) receives the run's wall time [s]. */
+breach_run *t_run_scene(breach_ctx *ctx, const char *name, const char *text,
+                        double *wall);
+
 /* Print the summary line and return the exit status. */
 int t_done(const char *name);
 

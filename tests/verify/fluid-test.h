@@ -14,29 +14,12 @@
  * failure, which is recorded. */
 static inline breach_run *fluid_run(breach_ctx *ctx, const char *name, const char *text)
 {
-  const char *dir = t_tmpdir();
-  char file[256], out[4200];
-  snprintf(file, sizeof file, "%s.yaml", name);
-  const char *scene = t_write_file(dir, file, text);
-  snprintf(out, sizeof out, "%s/out-%s", dir, name);
-  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
-                                 .output_dir = out,
-                                 .progress = BREACH_PROGRESS_NONE};
-  breach_run *run = NULL;
-  if (breach_run_open(ctx, scene, &o, &run)) {
-    t_fail(__FILE__, __LINE__, "open %s: %s", name, breach_error_message(ctx));
-    return NULL;
-  }
-  double t0 = breach_wtime();
-  int rc = breach_run_execute(run);
-  if (rc) {
-    t_fail(__FILE__, __LINE__, "run %s: %s", name, breach_error_message(ctx));
-    breach_run_destroy(&run);
-    return NULL;
-  }
-  printf("  %s: %ld nodes, %ld elements, %ld steps, %.2f s wall\n", name,
-         (long)run->mesh->n_nodes, (long)run->mesh->n_elems, run->clock.steps,
-         breach_wtime() - t0);
+  double wall = 0;
+  breach_run *run = t_run_scene(ctx, name, text, &wall);
+  if (run)
+    printf("  %s: %ld nodes, %ld elements, %ld steps, %.2f s wall\n", name,
+           (long)run->mesh->n_nodes, (long)run->mesh->n_elems,
+           run->clock.steps, wall);
   return run;
 }
 
