@@ -46,7 +46,8 @@ static const char plot_usage[] =
   "      --x COL            the x column (probes: t, s, x, y or z)\n"
   "      --y COL[,COL...]   the columns drawn (default: all)\n"
   "      --point K          one point of a probe\n"
-  "      --reference F[:X,Y]  measured points from a CSV (repeatable)\n"
+  "      --reference F[:X,Y]  measured points from a CSV (repeatable), drawn\n"
+  "                         with the probe's reference from the scene, if any\n"
   "  -o, --out FILE         the image (default RUN_DIR/plot-<what>.png;\n"
   "                         report: RUN_DIR/report.html)\n";
 
