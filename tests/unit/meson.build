@@ -6,6 +6,8 @@ unit_tests = {}
 # context, registry, scheduler, run
 unit_tests += {
   'ctx' : files('ctx.c'),
+  'registry' : files('registry.c'),
+  'scheduler' : files('scheduler.c'),
 }
 
 # scene, parameters, units
