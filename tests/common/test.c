@@ -1,5 +1,6 @@
 #include "test.h"
 
+#include "registry.h"
 #include "run.h"
 
 #include <stdarg.h>
@@ -136,6 +137,34 @@ breach_run *t_run_scene(breach_ctx *ctx, const char *name, const char *text,
     return NULL;
   }
   return run;
+}
+
+static void collect_plugin(void *user, const struct breach_plugin_entry *e)
+{
+  struct t_plugins *f = user;
+  char prefix[64], test_prefix[64];
+  snprintf(prefix, sizeof prefix, "%s-", breach_kind_name(f->kind));
+  snprintf(test_prefix, sizeof test_prefix, "%s-test-", breach_kind_name(f->kind));
+  const char *base = strrchr(e->path, '/');
+  base = base ? base + 1 : e->path;
+  if (strncmp(base, prefix, strlen(prefix)) != 0 ||
+      strncmp(base, test_prefix, strlen(test_prefix)) == 0)
+    return;
+  T_CHECK_MSG(e->plugin != NULL, "%s does not load: %s", e->path,
+              e->error ? e->error : "?");
+  if (!e->plugin || f->n == sizeof f->names / sizeof *f->names) return;
+  T_CHECK_MSG(e->plugin->kind == f->kind &&
+                  (e->plugin->abi >> 16) == BREACH_ABI_MAJOR,
+              "%s: kind %d, ABI %#x", e->path, (int)e->plugin->kind,
+              (unsigned)e->plugin->abi);
+  snprintf(f->names[f->n++], sizeof f->names[0], "%s", e->plugin->name);
+}
+
+void t_find_plugins(breach_ctx *ctx, enum breach_kind kind, struct t_plugins *out)
+{
+  out->kind = kind;
+  out->n = 0;
+  T_OK(ctx, breach_registry_scan(ctx, collect_plugin, out));
 }
 
 int t_done(const char *name)

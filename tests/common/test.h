@@ -60,6 +60,16 @@ const char *t_write_file(const char *dir, const char *name, const char *text);
 breach_run *t_run_scene(breach_ctx *ctx, const char *name, const char *text,
                         double *wall);
 
+/* The plugins of one kind found on the search path, for conformance tests:
+ * every file <kind>-<name>.so except test plugins (<kind>-test-*), each
+ * checked to load with this ABI major (a failed check is recorded). */
+struct t_plugins {
+  enum breach_kind kind;
+  char names[32][64];
+  size_t n;
+};
+void t_find_plugins(breach_ctx *ctx, enum breach_kind kind, struct t_plugins *out);
+
 /* Print the summary line and return the exit status. */
 int t_done(const char *name);
 

@@ -412,37 +412,14 @@ static void check_bad_configs(breach_ctx *ctx)
 
 /* ------------------------------------------------------------------------ */
 
-struct found {
-  char names[32][64];
-  size_t n;
-};
-
-static void collect(void *user, const struct breach_plugin_entry *e)
-{
-  struct found *f = user;
-  const char *base = strrchr(e->path, '/');
-  base = base ? base + 1 : e->path;
-  if (strncmp(base, "constitutive-", 13) != 0 ||
-      strncmp(base, "constitutive-test-", 18) == 0)
-    return;
-  T_CHECK_MSG(e->plugin != NULL, "%s does not load: %s", e->path,
-              e->error ? e->error : "?");
-  if (!e->plugin || f->n == sizeof f->names / sizeof *f->names) return;
-  T_CHECK_MSG(e->plugin->kind == BREACH_KIND_CONSTITUTIVE &&
-                  (e->plugin->abi >> 16) == BREACH_ABI_MAJOR,
-              "%s: kind %d, ABI %#x", e->path, (int)e->plugin->kind,
-              (unsigned)e->plugin->abi);
-  snprintf(f->names[f->n++], sizeof f->names[0], "%s", e->plugin->name);
-}
-
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
   static struct grid g;
   grid_fill(&g);
 
-  struct found f = {.n = 0};
-  T_OK(ctx, breach_registry_scan(ctx, collect, &f));
+  struct t_plugins f;
+  t_find_plugins(ctx, BREACH_KIND_CONSTITUTIVE, &f);
   static const char *const builtin[] = {"newtonian", "visco-rigid",
                                         "bingham", "mu-of-i"};
   for (size_t i = 0; i < sizeof builtin / sizeof *builtin; i++) {

@@ -328,37 +328,14 @@ static void check_bad_configs(breach_ctx *ctx)
 
 /* ------------------------------------------------------------------------ */
 
-struct found {
-  char names[32][64];
-  size_t n;
-};
-
-static void collect(void *user, const struct breach_plugin_entry *e)
-{
-  struct found *f = user;
-  const char *base = strrchr(e->path, '/');
-  base = base ? base + 1 : e->path;
-  if (strncmp(base, "resistance-", 11) != 0 ||
-      strncmp(base, "resistance-test-", 16) == 0)
-    return;
-  T_CHECK_MSG(e->plugin != NULL, "%s does not load: %s", e->path,
-              e->error ? e->error : "?");
-  if (!e->plugin || f->n == sizeof f->names / sizeof *f->names) return;
-  T_CHECK_MSG(e->plugin->kind == BREACH_KIND_RESISTANCE &&
-                  (e->plugin->abi >> 16) == BREACH_ABI_MAJOR,
-              "%s: kind %d, ABI %#x", e->path, (int)e->plugin->kind,
-              (unsigned)e->plugin->abi);
-  snprintf(f->names[f->n++], sizeof f->names[0], "%s", e->plugin->name);
-}
-
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
   static struct grid g;
   grid_fill(&g);
 
-  struct found f = {.n = 0};
-  T_OK(ctx, breach_registry_scan(ctx, collect, &f));
+  struct t_plugins f;
+  t_find_plugins(ctx, BREACH_KIND_RESISTANCE, &f);
   /* the built-in laws must all be there */
   static const char *const builtin[] = {"darcy", "ergun", "forchheimer",
                                         "exponential", "custom"};
