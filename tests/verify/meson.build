@@ -11,6 +11,11 @@ verify_tests += {
   'fluid-dambreak' : files('fluid-dambreak.c'),
 }
 
+# water: fluid-levelset, porous dam
+verify_tests += {
+  'fluid-dupuit' : files('fluid-dupuit.c'),
+}
+
 # structure: constitutive laws
 verify_tests += {
   'bingham-poiseuille' : files('bingham-poiseuille.c'),
