@@ -1,6 +1,7 @@
 #include "test.h"
 
 #include "registry.h"
+#include "scene.h"
 #include "run.h"
 
 #include <stdarg.h>
@@ -165,6 +166,29 @@ void t_find_plugins(breach_ctx *ctx, enum breach_kind kind, struct t_plugins *ou
   out->kind = kind;
   out->n = 0;
   T_OK(ctx, breach_registry_scan(ctx, collect_plugin, out));
+}
+
+int t_make_law(breach_ctx *ctx, enum breach_kind kind, const char *name,
+               const char *yaml, struct t_law *law)
+{
+  memset(law, 0, sizeof *law);
+  const struct breach_plugin *plugin;
+  BREACH_CALL(breach_registry_load(ctx, kind, name, &plugin));
+  const breach_snode *params = NULL;
+  if (yaml) {
+    BREACH_CALL(breach_scene_parse(ctx, "conformance.yaml", yaml,
+                                   strlen(yaml), &law->scene));
+    params = breach_scene_root(law->scene);
+  }
+  int rc = breach_instance_create_from(ctx, plugin, params, name, &law->inst);
+  if (rc) breach_scene_destroy(&law->scene);
+  return rc;
+}
+
+void t_unmake_law(struct t_law *law)
+{
+  breach_instance_destroy(&law->inst);
+  breach_scene_destroy(&law->scene);
 }
 
 int t_done(const char *name)

@@ -70,6 +70,18 @@ struct t_plugins {
 };
 void t_find_plugins(breach_ctx *ctx, enum breach_kind kind, struct t_plugins *out);
 
+/* A plugin instance made from YAML parameters, for conformance tests. */
+struct t_law {
+  struct breach_scene *scene; /* holds the parameters' nodes */
+  struct breach_instance *inst;
+};
+/* Load plugin `name` of `kind` and create it with the parameters in `yaml`
+ * (NULL: defaults), parsed as "conformance.yaml".  On failure nothing is
+ * left to free. */
+int t_make_law(breach_ctx *ctx, enum breach_kind kind, const char *name,
+               const char *yaml, struct t_law *law);
+void t_unmake_law(struct t_law *law);
+
 /* Print the summary line and return the exit status. */
 int t_done(const char *name);
 

@@ -89,35 +89,6 @@ static void grid_fill(struct grid *g)
 }
 
 /* Keep one scene per instance alive as long as the instance. */
-struct made {
-  breach_scene *scene;
-  struct breach_instance *inst;
-};
-
-static int make_law(breach_ctx *ctx, const char *law, const char *yaml,
-                    struct made *m)
-{
-  memset(m, 0, sizeof *m);
-  const struct breach_plugin *plugin;
-  BREACH_CALL(breach_registry_load(ctx, BREACH_KIND_CONSTITUTIVE, law,
-                                   &plugin));
-  const breach_snode *params = NULL;
-  if (yaml) {
-    BREACH_CALL(breach_scene_parse(ctx, "conformance.yaml", yaml,
-                                   strlen(yaml), &m->scene));
-    params = breach_scene_root(m->scene);
-  }
-  int rc = breach_instance_create_from(ctx, plugin, params, law, &m->inst);
-  if (rc) breach_scene_destroy(&m->scene);
-  return rc;
-}
-
-static void unmake_law(struct made *m)
-{
-  breach_instance_destroy(&m->inst);
-  breach_scene_destroy(&m->scene);
-}
-
 /* Laws whose viscosity is not twice differentiable in the pressure at
  * p' = 0, where no difference converges to the one-sided derivative:
  * there the test only checks it is finite and non-negative. */
@@ -242,8 +213,8 @@ struct errors {
 
 static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
 {
-  struct made m;
-  int rc = make_law(ctx, law, config_for(law), &m);
+  struct t_law m;
+  int rc = t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, law, config_for(law), &m);
   T_CHECK_MSG(rc == 0, "%s: cannot create the law: %s (add its parameters "
               "to `configs`)", law, breach_error_message(ctx));
   if (rc) return;
@@ -302,15 +273,15 @@ static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
          "%.1e, d/dp' vs difference %.1e, formula %.1e, jump at rate 0 "
          "%.1e\n", law, (size_t)NPTS, err.drate, err.dpressure, err.formula,
          err.continuity);
-  unmake_law(&m);
+  t_unmake_law(&m);
 }
 
 /* friction_deg 30 means tan(30 deg): catch a law that uses the angle in
  * radians, takes the number as the tangent, or forgets the tangent. */
 static void check_angle(breach_ctx *ctx, const char *law, const char *yaml)
 {
-  struct made m;
-  T_OK(ctx, make_law(ctx, law, yaml, &m));
+  struct t_law m;
+  T_OK(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, law, yaml, &m));
   if (!m.inst) return;
   /* at rest mu = mu_min + m p' tan(phi): viscosity 1, m = 100 s, 1 kPa */
   double p = 1e3, tan_phi = (eval1(ctx, m.inst, 0, p) - 1) / (100 * p);
@@ -320,7 +291,7 @@ static void check_angle(breach_ctx *ctx, const char *law, const char *yaml)
               "30)", law, tan_phi, tan(deg(30)), tan(30.0), deg(30));
   printf("%-12s friction_deg 30: tan(phi) = %.15f (tan 30 deg = %.15f)\n",
          law, tan_phi, tan(deg(30)));
-  unmake_law(&m);
+  t_unmake_law(&m);
 }
 
 /* As m grows the shear stress mu rate at a fixed rate tends to the
@@ -337,8 +308,8 @@ static void check_yield_limit(breach_ctx *ctx, const char *law,
   for (size_t i = 0; i < sizeof ms / sizeof *ms; i++) {
     char yaml[256];
     snprintf(yaml, sizeof yaml, "%sregularisation: %g\n", params, ms[i]);
-    struct made m;
-    T_OK(ctx, make_law(ctx, law, yaml, &m));
+    struct t_law m;
+    T_OK(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, law, yaml, &m));
     if (!m.inst) return;
     double dev = fabs(eval1(ctx, m.inst, rate, p) * rate - mu_s * rate -
                       tau_y) / tau_y;
@@ -347,7 +318,7 @@ static void check_yield_limit(breach_ctx *ctx, const char *law,
                 "from the yield stress grows from %g to %g at m = %g s", law,
                 prev, dev, ms[i]);
     prev = dev;
-    unmake_law(&m);
+    t_unmake_law(&m);
   }
   printf("\n");
   T_CHECK_MSG(prev <= YIELD_LIMIT_REL_TOL, "%s: at m = 1e8 s the shear "
@@ -357,37 +328,37 @@ static void check_yield_limit(breach_ctx *ctx, const char *law,
 /* Bad parameters: one line with the scene location. */
 static void check_bad_configs(breach_ctx *ctx)
 {
-  struct made m;
-  T_ERR(ctx, make_law(ctx, "visco-rigid", "viscosity: 1\nfriction_deg: 95\n",
+  struct t_law m;
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "visco-rigid", "viscosity: 1\nfriction_deg: 95\n",
                       &m),
         BREACH_ERR_INPUT, "conformance.yaml:2:15: visco-rigid: friction_deg "
         "= 95 is outside [0, 90) deg");
-  T_ERR(ctx, make_law(ctx, "visco-rigid", "viscosity: 1\nfriction_deg: 90\n",
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "visco-rigid", "viscosity: 1\nfriction_deg: 90\n",
                       &m),
         BREACH_ERR_INPUT, "friction_deg = 90 is outside [0, 90) deg");
-  T_ERR(ctx, make_law(ctx, "visco-rigid", "viscosity: 1\nfriction_deg: -3\n",
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "visco-rigid", "viscosity: 1\nfriction_deg: -3\n",
                       &m),
         BREACH_ERR_INPUT, "conformance.yaml:2:15: visco-rigid: friction_deg "
         "= -3 is outside [0, 90) deg");
-  T_ERR(ctx, make_law(ctx, "visco-rigid", "viscosity: -1\nfriction_deg: 30\n",
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "visco-rigid", "viscosity: -1\nfriction_deg: 30\n",
                       &m),
         BREACH_ERR_INPUT, "conformance.yaml:1:12: visco-rigid: viscosity = -1 "
         "must be > 0 Pa s");
-  T_ERR(ctx, make_law(ctx, "visco-rigid", "viscosity: 1\nfriction_deg: 30\n"
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "visco-rigid", "viscosity: 1\nfriction_deg: 30\n"
                       "regularisation: 0\n", &m),
         BREACH_ERR_INPUT, "conformance.yaml:3:17: visco-rigid: regularisation "
         "= 0 must be > 0 s");
-  T_ERR(ctx, make_law(ctx, "visco-rigid", "viscosity: 1\nfriction_deg: 30\n"
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "visco-rigid", "viscosity: 1\nfriction_deg: 30\n"
                       "cohesion: -5 kPa\n", &m),
         BREACH_ERR_INPUT, "conformance.yaml:3:11: visco-rigid: cohesion = "
         "-5000 must be >= 0 Pa");
-  T_ERR(ctx, make_law(ctx, "visco-rigid", "friction_deg: 30\n", &m),
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "visco-rigid", "friction_deg: 30\n", &m),
         BREACH_ERR_INPUT, "viscosity");
-  T_ERR(ctx, make_law(ctx, "bingham", "viscosity: 1\nyield_stress: -0.2\n",
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "bingham", "viscosity: 1\nyield_stress: -0.2\n",
                       &m),
         BREACH_ERR_INPUT, "conformance.yaml:2:15: bingham: yield_stress = "
         "-0.2 must be >= 0 Pa");
-  T_ERR(ctx, make_law(ctx, "newtonian", "viscosity: 0\n", &m),
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "newtonian", "viscosity: 0\n", &m),
         BREACH_ERR_INPUT, "conformance.yaml:1:12: newtonian: viscosity = 0 "
         "must be > 0 Pa s");
   static const char mu_i[] = "viscosity: 0.01\nfriction_deg: 25\n"
@@ -395,17 +366,17 @@ static void check_bad_configs(breach_ctx *ctx)
   char yaml[256];
   snprintf(yaml, sizeof yaml, "%sfriction_limit_deg: 20\ngrain_density: "
            "2650\n", mu_i);
-  T_ERR(ctx, make_law(ctx, "mu-of-i", yaml, &m), BREACH_ERR_INPUT,
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "mu-of-i", yaml, &m), BREACH_ERR_INPUT,
         "conformance.yaml:5:21: mu-of-i: friction_limit_deg = 20 must be >= "
         "friction_deg = 25");
   snprintf(yaml, sizeof yaml, "%sfriction_limit_deg: 35\ngrain_density: "
            "-2650\n", mu_i);
-  T_ERR(ctx, make_law(ctx, "mu-of-i", yaml, &m), BREACH_ERR_INPUT,
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "mu-of-i", yaml, &m), BREACH_ERR_INPUT,
         "conformance.yaml:6:16: mu-of-i: grain_density = -2650 must be > 0 "
         "kg/m^3");
   snprintf(yaml, sizeof yaml, "%sfriction_limit_deg: 90\ngrain_density: "
            "2650\n", mu_i);
-  T_ERR(ctx, make_law(ctx, "mu-of-i", yaml, &m), BREACH_ERR_INPUT,
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, "mu-of-i", yaml, &m), BREACH_ERR_INPUT,
         "conformance.yaml:5:21: mu-of-i: friction_limit_deg = 90 is outside "
         "[0, 90) deg");
 }

@@ -85,34 +85,6 @@ static double rel_err(double x, double ref)
 
 /* Keep one scene per instance alive as long as the instance (its params
  * point into the tree). */
-struct made {
-  breach_scene *scene;
-  struct breach_instance *inst;
-};
-
-static int make_law(breach_ctx *ctx, const char *law, const char *yaml,
-                    struct made *m)
-{
-  memset(m, 0, sizeof *m);
-  const struct breach_plugin *plugin;
-  BREACH_CALL(breach_registry_load(ctx, BREACH_KIND_RESISTANCE, law, &plugin));
-  const breach_snode *params = NULL;
-  if (yaml) {
-    BREACH_CALL(breach_scene_parse(ctx, "conformance.yaml", yaml,
-                                   strlen(yaml), &m->scene));
-    params = breach_scene_root(m->scene);
-  }
-  int rc = breach_instance_create_from(ctx, plugin, params, law, &m->inst);
-  if (rc) breach_scene_destroy(&m->scene);
-  return rc;
-}
-
-static void unmake_law(struct made *m)
-{
-  breach_instance_destroy(&m->inst);
-  breach_scene_destroy(&m->scene);
-}
-
 static const char *config_for(const char *law)
 {
   for (size_t i = 0; i < sizeof configs / sizeof *configs; i++)
@@ -185,8 +157,8 @@ struct errors {
 
 static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
 {
-  struct made m;
-  int rc = make_law(ctx, law, config_for(law), &m);
+  struct t_law m;
+  int rc = t_make_law(ctx, BREACH_KIND_RESISTANCE, law, config_for(law), &m);
   T_CHECK_MSG(rc == 0, "%s: cannot create the law: %s (add its parameters "
               "to `configs`)", law, breach_error_message(ctx));
   if (rc) return;
@@ -264,15 +236,15 @@ static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
          "secant %.1e, quadratic %s%.1e, formula %.1e\n",
          law, (size_t)NPTS, err.slope, err.secant, quad ? "" : "(none) ",
          err.quadratic, err.formula);
-  unmake_law(&m);
+  t_unmake_law(&m);
 }
 
 /* `custom` with Ergun's expression against `ergun` itself. */
 static void check_custom_is_ergun(breach_ctx *ctx, struct grid *g)
 {
-  struct made c, e;
-  T_OK(ctx, make_law(ctx, "custom", config_for("custom"), &c));
-  T_OK(ctx, make_law(ctx, "ergun", NULL, &e));
+  struct t_law c, e;
+  T_OK(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "custom", config_for("custom"), &c));
+  T_OK(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "ergun", NULL, &e));
   if (!c.inst || !e.inst) return;
   static double dc[NPTS], sc[NPTS], de[NPTS], se[NPTS];
   T_OK(ctx, breach_resistance_eval(c.inst, &g->in,
@@ -288,30 +260,30 @@ static void check_custom_is_ergun(breach_ctx *ctx, struct grid *g)
               "from ergun by %g relative", worst);
   printf("custom with Ergun's expression vs ergun: max relative difference "
          "%.1e (drop and slope)\n", worst);
-  unmake_law(&c);
-  unmake_law(&e);
+  t_unmake_law(&c);
+  t_unmake_law(&e);
 }
 
 /* Bad configurations give one line naming the scene location. */
 static void check_bad_configs(breach_ctx *ctx)
 {
-  struct made m;
-  T_ERR(ctx, make_law(ctx, "custom", "drop: \"150*mu*(1-n\"\n", &m),
+  struct t_law m;
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "custom", "drop: \"150*mu*(1-n\"\n", &m),
         BREACH_ERR_INPUT, "conformance.yaml:1:7: custom: cannot parse drop");
-  T_ERR(ctx, make_law(ctx, "custom", "drop: \"(1-n)*u*g\"\n", &m),
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "custom", "drop: \"(1-n)*u*g\"\n", &m),
         BREACH_ERR_INPUT, "unknown variable 'g' in drop (allowed: n, D, u, "
         "rho, mu)");
-  T_ERR(ctx, make_law(ctx, "custom", "drop: \"3.2 + (1-n)*u\"\n", &m),
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "custom", "drop: \"3.2 + (1-n)*u\"\n", &m),
         BREACH_ERR_INPUT, "custom: drop must vanish at n = 1 (clear water); "
         "got 3.2 Pa/m at n = 1, D = ");
-  T_ERR(ctx, make_law(ctx, "forchheimer", "alpha: 1\nbeta: 1\nscaling: erg\n",
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "forchheimer", "alpha: 1\nbeta: 1\nscaling: erg\n",
                       &m),
         BREACH_ERR_INPUT, "conformance.yaml:3:10");
-  T_ERR(ctx, make_law(ctx, "ergun", "viscous: -150\n", &m), BREACH_ERR_INPUT,
+  T_ERR(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "ergun", "viscous: -150\n", &m), BREACH_ERR_INPUT,
         "conformance.yaml:1:10");
 
   /* the other forchheimer scaling: constant where n < 1 */
-  T_OK(ctx, make_law(ctx, "forchheimer",
+  T_OK(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "forchheimer",
                      "alpha: 2.0e3\nbeta: 3.0e4\nscaling: step\n", &m));
   if (!m.inst) return;
   double n[3] = {0.2, 0.7, 1.0}, D[3] = {0.03, 0.03, 0.03}, u[3] = {1, 1, 1};
@@ -323,7 +295,7 @@ static void check_bad_configs(breach_ctx *ctx)
   T_CLOSE(d[0], 2.0e3 + 3.0e4, 0);
   T_CLOSE(d[1], 2.0e3 + 3.0e4, 0);
   T_CLOSE(d[2], 0, 0);
-  unmake_law(&m);
+  t_unmake_law(&m);
 }
 
 /* ------------------------------------------------------------------------ */
