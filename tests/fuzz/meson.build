@@ -31,11 +31,13 @@ mesh_fuzz_sources = files('../../core/mesh.c', '../../core/mesh-topology.c',
                           '../../core/mesh-locate.c', '../../core/mesh-quality.c')
 fuzz_targets += {
   'msh' : {
-    'harness' : files('fuzz-msh.c'),
+    'harness' : files('fuzz-mesh.c'),
+    'c_args' : [],
     'instrumented' : mesh_fuzz_sources + files('../../core/mesh-msh.c'),
   },
   'mdpa' : {
-    'harness' : files('fuzz-mdpa.c'),
+    'harness' : files('fuzz-mesh.c'),
+    'c_args' : ['-DFUZZ_MESH_MDPA'],
     'instrumented' : mesh_fuzz_sources + files('../../core/mesh-mdpa.c'),
   },
 }
@@ -43,6 +45,7 @@ fuzz_targets += {
 foreach name, t : fuzz_targets
   test('fuzz/' + name + '-corpus',
     executable('fuzz-' + name + '-replay', t['harness'], fuzz_main,
+      c_args : t.get('c_args', []),
       dependencies : [breach_core_dep]),
     args : [meson.current_source_dir() / 'corpus' / name],
     suite : 'unit',
@@ -50,7 +53,7 @@ foreach name, t : fuzz_targets
     timeout : 120)
   if build_fuzzers
     executable('fuzz-' + name, t['harness'], t['instrumented'],
-      c_args : fuzz_flags,
+      c_args : fuzz_flags + t.get('c_args', []),
       link_args : fuzz_flags,
       dependencies : [fuzz_core_dep])
   endif

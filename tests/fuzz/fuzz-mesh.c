@@ -1,4 +1,6 @@
-/* Fuzz target for the Gmsh .msh reader: read arbitrary bytes as a mesh
+/* Fuzz target for a mesh reader, compiled once per format with
+ * FUZZ_MESH_MDPA (Kratos .mdpa) or without (Gmsh .msh): read arbitrary
+ * bytes as a mesh
  * (refusing and then flipping inverted elements), and on success locate a
  * few points and compute the quality, so that a mesh the reader accepts is
  * one the rest of the kernel can use.  Any input must end in a clean error
@@ -27,7 +29,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   for (int flip = 0; flip < 2; flip++) {
     struct breach_mesh_options opts = {.reorient = flip};
     struct breach_mesh *m = NULL;
-    if (breach_mesh_parse_msh(ctx, "fuzz.msh", data, size, &opts, &m) == 0) use(m);
+#ifdef FUZZ_MESH_MDPA
+    int rc = breach_mesh_parse_mdpa(ctx, "fuzz.mdpa", data, size, &opts, &m);
+#else
+    int rc = breach_mesh_parse_msh(ctx, "fuzz.msh", data, size, &opts, &m);
+#endif
+    if (rc == 0) use(m);
     breach_mesh_destroy(&m);
   }
   breach_ctx_destroy(&ctx);
