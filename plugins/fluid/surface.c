@@ -498,16 +498,20 @@ void fluid_volume_correct(struct fluid *f, double *phi, double target)
   /* secant on V(phi + delta) = target; V falls as delta grows.  A few
    * iterations reach round-off: V is piecewise smooth in delta */
   enum { ITERATIONS = 4 };
+  /* [1] first secant step, as a fraction of the smallest element height:
+   * small next to the drift it corrects, large next to round-off */
+  const double first_step = 1e-3;
   const double h = f->e.hmin[f->active[0]];
   double d0 = 0, v0 = fluid_water_volume(f, phi);
-  double d1 = 1e-3 * h, v1;
+  double d1 = first_step * h, v1;
   for (breach_idx i = 0; i < f->n; i++) phi[i] += d1;
   v1 = fluid_water_volume(f, phi);
   for (int it = 0; it < ITERATIONS && v1 != v0; it++) {
     double d2 = d1 + (target - v1) * (d1 - d0) / (v1 - v0);
     /* [1] at most a tenth of an element per step: the correction only
      * undoes the small drift of one step */
-    d2 = fmax(-0.1 * h, fmin(0.1 * h, d2));
+    const double max_shift = 0.1;
+    d2 = fmax(-max_shift * h, fmin(max_shift * h, d2));
     for (breach_idx i = 0; i < f->n; i++) phi[i] += d2 - d1;
     d0 = d1;
     v0 = v1;

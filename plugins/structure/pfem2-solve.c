@@ -58,6 +58,9 @@ static double det4(const double *r0, const double *r1, const double *r2,
 /* [1] sub-simplices smaller than this fraction of the element carry no
  * integral (their barycentric matrix is singular to rounding). */
 #define SUB_MIN_VOLUME 1e-12
+/* [1] a pivot below this is zero: barycentric matrices have entries of
+ * order one, so this is round-off of a singular (degenerate) sub-simplex. */
+#define BARY_PIVOT_MIN 1e-14
 
 /* Solve the n x n system B^T c = r (rows of B are barycentric vertex
  * coordinates: a linear function with values r at the vertices is
@@ -74,7 +77,7 @@ static bool solve_bary(int n, const double (*B)[PFEM2_MAX_NV], const double *r,
     int piv = k;
     for (int i = k + 1; i < n; i++)
       if (fabs(M[i][k]) > fabs(M[piv][k])) piv = i;
-    if (fabs(M[piv][k]) < 1e-14) return false;
+    if (fabs(M[piv][k]) < BARY_PIVOT_MIN) return false;
     for (int j = 0; j <= n; j++) {
       double t = M[k][j];
       M[k][j] = M[piv][j];
