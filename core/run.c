@@ -2,9 +2,13 @@
  * output.  Everything a scene asks for is checked here, before the first
  * step, so that a run either starts with a valid setup or stops with one
  * line saying where the scene is wrong. */
+/* nftw */
+#define _XOPEN_SOURCE 700
+
 #include "run.h"
 
 #include <errno.h>
+#include <ftw.h>
 #include <libgen.h>
 #include <math.h>
 #include <stdlib.h>
@@ -153,6 +157,18 @@ static int read_time(breach_run *run, const breach_snode *node)
                breach_snode_where(breach_param_node(p, "dt_min")), run->dt_min,
                run->dt_max);
   return BREACH_OK;
+}
+
+/* Open directories nftw may hold while removing the check's scratch tree. */
+#define NFTW_FDS 16
+
+static int remove_entry(const char *path, const struct stat *st, int type,
+                        struct FTW *ftw)
+{
+  (void)st;
+  (void)type;
+  (void)ftw;
+  return remove(path);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -522,9 +538,7 @@ static int open_run(breach_run *run, const char *scene_path,
   if (!rc) rc = breach_scene_check_unused(ctx, run->scene);
   if (o->check_only) {
     breach_output_destroy(&run->out);
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", scratch);
-    if (system(cmd) != 0)
+    if (nftw(scratch, remove_entry, NFTW_FDS, FTW_DEPTH | FTW_PHYS) != 0)
       breach_log(ctx, BREACH_LOG_WARN, "run", "cannot remove %s", scratch);
     return rc;
   }
