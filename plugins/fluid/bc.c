@@ -63,14 +63,14 @@ static int unknown_group(struct fluid *f, const breach_snode *where,
 static int parse_type(struct fluid *f, const breach_snode *n,
                       enum fluid_bc_type *type)
 {
-  static const char *const names[] = {"slip", "noslip", "velocity",
-                                      "discharge", "pressure"};
+  static const char *const names[] = {"slip", "noslip", "wall_law",
+                                      "velocity", "discharge", "pressure"};
   static const enum fluid_bc_type types[] = {
-      FLUID_BC_SLIP, FLUID_BC_NOSLIP, FLUID_BC_VELOCITY, FLUID_BC_DISCHARGE,
-      FLUID_BC_PRESSURE};
+      FLUID_BC_SLIP, FLUID_BC_NOSLIP, FLUID_BC_WALL_LAW, FLUID_BC_VELOCITY,
+      FLUID_BC_DISCHARGE, FLUID_BC_PRESSURE};
   const char *s = breach_snode_text(n);
   BREACH_CHECK(s, f->ctx, BREACH_ERR_INPUT, "%s: %s: boundary type must be "
-               "one of slip|noslip|velocity|discharge|pressure",
+               "one of slip|noslip|wall_law|velocity|discharge|pressure",
                breach_snode_where(n), f->name);
   for (size_t k = 0; k < sizeof names / sizeof *names; k++)
     if (strcmp(s, names[k]) == 0) {
@@ -78,7 +78,7 @@ static int parse_type(struct fluid *f, const breach_snode *n,
       return BREACH_OK;
     }
   return BREACH_ERROR(f->ctx, BREACH_ERR_INPUT, "%s: %s: boundary type '%s' is "
-                      "not one of slip|noslip|velocity|discharge|pressure",
+                      "not one of slip|noslip|wall_law|velocity|discharge|pressure",
                       breach_snode_where(n), f->name, s);
 }
 
@@ -185,19 +185,20 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
                    "%s: %s: a boundary needs a name (a boundary group of the "
                    "mesh)", breach_snode_where(entry), f->name);
       BREACH_CHECK(tn, f->ctx, BREACH_ERR_INPUT, "%s: %s: boundary '%s' needs "
-                   "a type (slip|noslip|velocity|discharge|pressure)",
+                   "a type (slip|noslip|wall_law|velocity|discharge|pressure)",
                    breach_snode_where(entry), f->name, breach_snode_text(nn));
       enum fluid_bc_type type = FLUID_BC_SLIP;
       BREACH_CALL(parse_type(f, tn, &type));
       const char *gname = breach_snode_text(nn);
       int tag = breach_mesh_group_tag(m, gname, d - 1);
       if (tag < 0) return unknown_group(f, nn, gname, d - 1, "boundary group");
-      if ((pass == 1) != (type == FLUID_BC_SLIP)) continue;
+      const bool slip = type == FLUID_BC_SLIP || type == FLUID_BC_WALL_LAW;
+      if ((pass == 1) != slip) continue;
       double u[FLUID_MAX_DIM], p = 0;
       if (type == FLUID_BC_PRESSURE) {
         const breach_snode *value = breach_snode_get(entry, "value");
         if (value) BREACH_CALL(breach_snode_double(f->ctx, value, "Pa", &p));
-      } else if (type != FLUID_BC_SLIP) {
+      } else if (!slip) {
         BREACH_CALL(entry_velocity(f, entry, type, tag, u));
       }
       for (breach_idx b = 0; b < m->n_bfaces; b++) {
@@ -208,10 +209,12 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
           if (type == FLUID_BC_PRESSURE) {
             f->pfixed[i] = 1;
             f->pfix[i] = p;
-          } else if (type == FLUID_BC_SLIP) {
+          } else if (slip) {
             if (f->node_bc[i] == FLUID_NODE_FIXED) continue;
             f->node_bc[i] = FLUID_NODE_SLIP;
             slip_add(f, i, nrm);
+            if (type == FLUID_BC_WALL_LAW)
+              f->wall_area[i] += m->bface_area[b] / d;
           } else {
             f->node_bc[i] = FLUID_NODE_FIXED;
             for (int a = 0; a < d; a++) f->ufix[(size_t)i * (size_t)d + (size_t)a] = u[a];

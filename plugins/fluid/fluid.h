@@ -22,6 +22,7 @@ enum fluid_bc_type {
   FLUID_BC_VELOCITY = 3,  /* velocity given */
   FLUID_BC_DISCHARGE = 4, /* uniform normal inflow carrying a discharge */
   FLUID_BC_PRESSURE = 5,  /* pressure given, velocity free */
+  FLUID_BC_WALL_LAW = 6,  /* slip with the log-law wall shear stress */
 };
 
 /* Velocity constraint of a node (after merging every group it is on). */
@@ -73,6 +74,8 @@ struct fluid {
   double *ufix;            /* n * dim */
   int *slip_k;             /* constrained directions of a slip node */
   double *slip_basis;      /* n * dim * dim, orthonormal */
+  double *wall_area;       /* n: [m^(d-1)] wall-law face measure per node */
+  double *beta;            /* n: [1/s] wall friction per unit mass */
   unsigned char *pfixed;   /* pressure given (outlet) */
   double *pfix;            /* n */
   bool has_pfix;           /* some boundary gives the pressure */

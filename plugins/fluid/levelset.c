@@ -29,8 +29,9 @@ static const struct breach_param fluid_params[] = {
   {"materials", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
    "list of {region, porosity [1], diameter [m]} per mesh region"},
   {"boundaries", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
-   "list of {name: group, type: slip|noslip|velocity|discharge|pressure, "
-   "value, width}; unlisted boundaries are free (zero traction)"},
+   "list of {name: group, type: slip|noslip|wall_law|velocity|discharge|"
+   "pressure, value, width}; wall_law: slip with the smooth-wall log-law "
+   "shear stress; unlisted boundaries are free (zero traction)"},
   {"initial", BREACH_PARAM_TREE, NULL, "{}", 0, 0, 0, NULL, 0,
    "initial water: {level: z} (water below the height z) and/or {boxes: "
    "[{min, max}, ...]}; empty: the whole mesh is water (no free surface)"},
@@ -135,7 +136,8 @@ static int alloc_work(struct fluid *f)
   double **sc[] = {&f->pfix, &f->por_n, &f->por_d, &f->por_s, &f->por_sec,
                    &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b, &f->p0,
                    &f->phik, &f->phir, &f->lsproj, &f->lstau, &f->dist,
-                   &f->ptarget, &f->cg_r, &f->cg_z, &f->cg_p, &f->cg_q};
+                   &f->ptarget, &f->cg_r, &f->cg_z, &f->cg_p, &f->cg_q,
+                   &f->wall_area, &f->beta};
   for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
     *sc[k] = calloc(n, sizeof **sc[k]);
     if (!*sc[k]) return BREACH_ERR_NOMEM;
@@ -329,7 +331,8 @@ static void fluid_destroy(void *state)
                     f->pfix, f->por_n, f->por_d, f->por_s, f->por_sec,
                     f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis,
                     f->p0, f->phik, f->phir, f->lsproj, f->lstau, f->dist,
-                    f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q};
+                    f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q,
+                    f->wall_area, f->beta};
   for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
   free(f->slip_k);
   free(f->node_bc);

@@ -73,6 +73,49 @@ static int porous_update(struct fluid *f, const double *u, const double *us)
   return BREACH_OK;
 }
 
+/* [1] von Karman constant and the smooth-wall constant E of the log law
+ * u+ = ln(E y+) / kappa (the standard values for hydraulically smooth
+ * walls, e.g. glass or perspex flumes). */
+#define WALL_KAPPA 0.41
+#define WALL_E 9.8
+/* [1] y+ where the viscous sublayer u+ = y+ meets the log law: below it
+ * the wall shear is the laminar nu U / y. */
+#define WALL_YPLUS_LAM 11.06
+/* Fixed-point iterations for u_tau: the map contracts by 1/ln(E y+) < 0.25
+ * on the log branch, so 30 iterations reach round-off. */
+#define WALL_ITERATIONS 30
+/* [1] matching height of the log law as a fraction of h_min: the mean of
+ * the log profile over the node's layer (0, h_min / 2) is its value at
+ * h_min / (2 e) (see wall_friction). */
+#define WALL_MATCH (0.5 / M_E)
+
+/* Wall friction per unit mass beta = u_tau^2 A / (|u| m) [1/s] at the
+ * wet wall-law nodes, from the velocity u of the step's start.  The node's
+ * velocity is the mean over its lumped layer of thickness delta = h_min / 2
+ * next to the wall; the mean of the log profile over (0, delta) equals the
+ * log law at y = delta / e, where the law is matched. */
+static void wall_friction(struct fluid *f, const double *u)
+{
+  const int d = f->dim;
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < f->n_active; q++) {
+    breach_idx i = f->active[q];
+    f->beta[i] = 0;
+    if (f->wall_area[i] <= 0) continue;
+    double s = 0;
+    for (int a = 0; a < d; a++) s += u[(size_t)i * (size_t)d + (size_t)a] * u[(size_t)i * (size_t)d + (size_t)a];
+    const double U = sqrt(s), y = WALL_MATCH * f->e.hmin[i];
+    if (!(U > 0)) continue;
+    double ut = sqrt(f->nu * U / y);
+    if (y * ut / f->nu > WALL_YPLUS_LAM) {
+      for (int it = 0; it < WALL_ITERATIONS; it++)
+        ut = WALL_KAPPA * U / log(WALL_E * y * ut / f->nu);
+      if (y * ut / f->nu < WALL_YPLUS_LAM) ut = sqrt(f->nu * U / y);
+    }
+    f->beta[i] = ut * ut * f->wall_area[i] / (U * f->e.mass[i]);
+  }
+}
+
 /* Stabilisation times and the projections a.grad U and grad p at u, p. */
 static void step_prepare(struct fluid *f, const double *u, const double *p,
                          double dt)
@@ -155,7 +198,8 @@ static void momentum_rhs(const struct fluid *f, const double *u,
   }
 }
 
-/* u = (m u0 + c dt r) / (m (1 + c dt alpha)) on the active nodes. */
+/* u = (m u0 + c dt r) / (m (1 + c dt (alpha + beta))) on the active
+ * nodes: porous drag and wall friction implicit. */
 static void rk_update(const struct fluid *f, const double *u0, const double *r,
                       double cdt, double *u)
 {
@@ -163,7 +207,8 @@ static void rk_update(const struct fluid *f, const double *u0, const double *r,
 #pragma omp parallel for schedule(static)
   for (breach_idx q = 0; q < f->n_active; q++) {
     breach_idx i = f->active[q];
-    const double mi = f->e.mass[i], den = mi * (1.0 + cdt * f->alpha[i]);
+    const double mi = f->e.mass[i];
+    const double den = mi * (1.0 + cdt * (f->alpha[i] + f->beta[i]));
     for (int a = 0; a < d; a++) {
       size_t x = (size_t)i * (size_t)d + (size_t)a;
       u[x] = (mi * u0[x] + cdt * r[x]) / den;
@@ -405,6 +450,7 @@ int fluid_step(struct fluid *f, double t, double dt)
   /* 4. momentum on the new wet set, dry band nodes keep the extrapolation */
   breach_timer_start(f->t_mom);
   step_prepare(f, f->u0, f->p0, dt);
+  wall_friction(f, f->u0);
   memcpy(u, f->u0, nd * sizeof *u);
   momentum(f, f->p0, us, dt, u);
   breach_timer_stop(f->t_mom);

@@ -12,7 +12,8 @@ int main(void)
   struct db_result r[BENCH_LEVELS];
   for (int k = 0; k < BENCH_LEVELS; k++) {
     breach_ctx *ctx = t_ctx();
-    dambreak_run(ctx, res[k], &r[k]);
+    const struct db_case c = {res[k], "slip", ""};
+    dambreak_run(ctx, &c, &r[k]);
     breach_ctx_destroy(&ctx);
   }
   const double zf = r[BENCH_LEVELS - 1].z3;

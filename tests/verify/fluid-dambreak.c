@@ -1,21 +1,21 @@
 /* Dam break on a dry bed (VALIDATION.md case 9) at the CI resolution
- * a/12; see fluid-dambreak.h for the case and the figures. */
+ * a/12 with the log-law floor; see fluid-dambreak.h for the case and the
+ * figures. */
 #include "fluid-dambreak.h"
 
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
   struct db_result r;
-  dambreak_run(ctx, 12, &r);
-  printf("  dam break, h = a/12: front speed dZ/dT = %.4f (measured %.3f, "
-         "error %.2f %%), shifted RMS error %.2f %% (shift %.3f in T), "
-         "volume change %.3f %%, %.2f s wall\n", r.speed, DB_SPEED,
-         100 * fabs(r.speed - DB_SPEED) / DB_SPEED, 100 * r.rms, r.shift,
+  const struct db_case c = {12, "wall_law", ""};
+  dambreak_run(ctx, &c, &r);
+  printf("  dam break, h = a/12, wall-law floor: front speed dZ/dT = %.4f "
+         "(measured %.3f, error %+.2f %%), shifted RMS error %.2f %% (shift "
+         "%.3f in T), volume change %.3f %%, %.2f s wall\n", r.speed, DB_SPEED,
+         100 * (r.speed - DB_SPEED) / DB_SPEED, 100 * r.rms, r.shift,
          100 * r.dv, r.wall);
   T_CHECK(r.ok);
-  if (fabs(r.speed - DB_SPEED) >= DB_SPEED_TOL * DB_SPEED)
-    printf("  front speed misses the %.0f %% goal\n", 100 * DB_SPEED_TOL);
-  T_CHECK(fabs(r.speed - DB_SPEED) < DB_SPEED_GUARD * DB_SPEED);
+  T_CHECK(fabs(r.speed - DB_SPEED) < DB_SPEED_TOL * DB_SPEED);
   T_CHECK(r.rms < DB_RMS_TOL);
   T_CHECK(r.dv < DB_VOLUME_TOL);
   breach_ctx_destroy(&ctx);

@@ -6,10 +6,18 @@
  * 1.319, RMS relative error of Z after the best shift in T below 2.5 %,
  * water volume conserved within 0.5 %.
  *
- * Not reached yet: the front speed.  At h = a/12 it is 1.365 (+3.5 %) and
- * at a/20 1.381 (+4.7 %): the module's converged front runs faster than
- * the measurement, so the test guards the present figure (5 %) and prints
- * it, instead of asserting the 2 % goal it does not meet. */
+ * The floor is the physical one: a smooth wall with the log-law shear
+ * stress (type wall_law); the side walls are slip.  With a slip floor
+ * the front keeps accelerating towards the inviscid Ritter speed dZ/dT = 2
+ * and the fitted speed is 1.366 at a/12 (+3.5 %), 1.364-1.381 at a/18 and
+ * a/20, so that error was not resolution but missing bed friction; a
+ * no-slip floor gives 1.361, since zero velocity on the floor nodes only
+ * shifts the front (the laminar shear of a one-element boundary layer is
+ * negligible).  With the wall law: 1.294 (a/8), 1.304 (a/12), 1.294
+ * (a/18), within the 2 % goal at every resolution.  The floor probe line
+ * runs through the floor nodes, which move with the flow under slip and
+ * wall law, so the reading is not polluted by the extrapolated level set
+ * (a dry node has phi > 0 after re-distancing). */
 #ifndef BREACH_FLUID_DAMBREAK_H
 #define BREACH_FLUID_DAMBREAK_H
 
@@ -19,8 +27,7 @@
 #define DB_A 0.05715          /* [m] column width a */
 #define DB_G 9.81             /* [m/s^2] */
 #define DB_SPEED 1.319        /* measured dZ/dT */
-#define DB_SPEED_TOL 0.02   /* the goal (VALIDATION.md) */
-#define DB_SPEED_GUARD 0.05 /* what the module reaches now, see above */
+#define DB_SPEED_TOL 0.02     /* the goal (VALIDATION.md) */
 #define DB_RMS_TOL 0.025
 #define DB_VOLUME_TOL 0.005
 #define DB_MAX_SAMPLES 512
@@ -109,12 +116,22 @@ struct db_result {
   int ok;
 };
 
-/* Run the dam break with element size a / res. */
-static inline void dambreak_run(breach_ctx *ctx, double res, struct db_result *r)
+/* One dam-break variant: element size a / res, the floor's condition
+ * (slip or noslip; the side walls are slip) and extra module parameters
+ * (YAML lines indented by six spaces, or ""). */
+struct db_case {
+  double res;
+  const char *floor;
+  const char *params;
+};
+
+/* Run the dam break variant c. */
+static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
+                                struct db_result *r)
 {
   memset(r, 0, sizeof *r);
-  const double a = DB_A, h = a / res;
-  char text[4096];
+  const double a = DB_A, h = a / c->res;
+  char text[8192];
   snprintf(text, sizeof text,
     "breach: 1\n"
     "mesh:\n"
@@ -124,7 +141,7 @@ static inline void dambreak_run(breach_ctx *ctx, double res, struct db_result *r
     "    polygons:\n"
     "      - {region: tank, points: [[0, 0], [%.17g, 0], [%.17g, %.17g], [0, %.17g]]}\n"
     "    boundaries:\n"
-    "      - {name: walls, from: [0, 0], to: [%.17g, 0]}\n"
+    "      - {name: floor, from: [0, 0], to: [%.17g, 0]}\n"
     "      - {name: walls, from: [0, 0], to: [0, %.17g]}\n"
     "      - {name: walls, from: [%.17g, 0], to: [%.17g, %.17g]}\n"
     "time: {end: 0.19, dt_max: 0.002}\n"
@@ -134,6 +151,8 @@ static inline void dambreak_run(breach_ctx *ctx, double res, struct db_result *r
     "      initial: {boxes: [{min: [-1, -1], max: [%.17g, %.17g]}]}\n"
     "      boundaries:\n"
     "        - {name: walls, type: slip}\n"
+    "        - {name: floor, type: %s}\n"
+    "%s"
     "output:\n"
     "  fields: [water_level_set]\n"
     "  probes:\n"
@@ -142,9 +161,9 @@ static inline void dambreak_run(breach_ctx *ctx, double res, struct db_result *r
     "      fields: [water_level_set]\n"
     "      every: 0.002\n",
     h, 6 * a, 6 * a, 2.5 * a, 2.5 * a, 6 * a, 2.5 * a, 6 * a, 6 * a, 2.5 * a,
-    a, 2 * a, 6 * a, DB_PROBE_POINTS);
+    a, 2 * a, c->floor, c->params, 6 * a, DB_PROBE_POINTS);
   char name[64];
-  snprintf(name, sizeof name, "dambreak-%g", res);
+  snprintf(name, sizeof name, "dambreak-%g-%s", c->res, c->floor);
   double t0 = breach_wtime();
   breach_run *run = fluid_run(ctx, name, text);
   r->wall = breach_wtime() - t0;
