@@ -25,6 +25,12 @@ enum fluid_bc_type {
   FLUID_BC_WALL_LAW = 6,  /* slip with the log-law wall shear stress */
 };
 
+/* Preconditioner of the pressure iterations. */
+enum fluid_pressure_solver {
+  FLUID_PRESSURE_CHOLESKY = 0, /* the last CHOLMOD factor, refactorised */
+  FLUID_PRESSURE_JACOBI = 1,   /* the diagonal, warm-started */
+};
+
 /* Velocity constraint of a node (after merging every group it is on). */
 enum fluid_node_bc {
   FLUID_NODE_FREE = 0,
@@ -112,6 +118,8 @@ struct fluid {
   unsigned char *dfix;           /* n: Dirichlet rows of the Poisson problem */
   struct breach_csr *A;
   breach_solver *solver;
+  enum fluid_pressure_solver pressure_solver;
+  double *dp_last;               /* n: last pressure increment */
   bool factored;                 /* the solver holds a factorisation */
   int refactor_iterations;       /* CG iterations before refactorising */
   double cg_tol;                 /* [1] relative residual of the CG */

@@ -44,6 +44,13 @@ static const struct breach_param fluid_params[] = {
    "shift the level set by a constant each step so that the water volume "
    "follows the boundary fluxes (the reference solver has no such "
    "correction and gains or loses water)"},
+  {"pressure_solver", BREACH_PARAM_CHOICE, NULL, "cholesky", 0, 0, 0,
+   "cholesky|jacobi", 0,
+   "preconditioner of the conjugate gradients for the pressure increment: "
+   "cholesky, the last CHOLMOD factor (symbolic analysis once, numeric "
+   "refactorisation after refactor_iterations); jacobi, the diagonal, "
+   "warm-started from the last increment (see docs/theory-fluid.md for "
+   "timings)"},
   {"refactor_iterations", BREACH_PARAM_INT, NULL, "20", 0, 1000, 0, NULL, 0,
    "the pressure is solved by conjugate gradients preconditioned with the "
    "last Cholesky factor; more iterations than this refactorise (0: factor "
@@ -104,6 +111,9 @@ static int fluid_create(void *state, const struct breach_env *env)
   f->conserve_volume = breach_param_bool(env->params, "conserve_volume");
   f->refactor_iterations = (int)breach_param_int(env->params, "refactor_iterations");
   f->cg_tol = breach_param_double(env->params, "pressure_tolerance");
+  f->pressure_solver =
+      strcmp(breach_param_string(env->params, "pressure_solver"), "jacobi") == 0
+          ? FLUID_PRESSURE_JACOBI : FLUID_PRESSURE_CHOLESKY;
   f->own_materials =
       strcmp(breach_param_string(env->params, "porosity_from"), "materials") == 0;
   BREACH_CHECK(f->dim == 2 || f->dim == 3, f->ctx, BREACH_ERR_INPUT,
@@ -137,7 +147,7 @@ static int alloc_work(struct fluid *f)
                    &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b, &f->p0,
                    &f->phik, &f->phir, &f->lsproj, &f->lstau, &f->dist,
                    &f->ptarget, &f->cg_r, &f->cg_z, &f->cg_p, &f->cg_q,
-                   &f->wall_area, &f->beta};
+                   &f->wall_area, &f->beta, &f->dp_last};
   for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
     *sc[k] = calloc(n, sizeof **sc[k]);
     if (!*sc[k]) return BREACH_ERR_NOMEM;
@@ -332,7 +342,7 @@ static void fluid_destroy(void *state)
                     f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis,
                     f->p0, f->phik, f->phir, f->lsproj, f->lstau, f->dist,
                     f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q,
-                    f->wall_area, f->beta};
+                    f->wall_area, f->beta, f->dp_last};
   for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
   free(f->slip_k);
   free(f->node_bc);

@@ -250,43 +250,58 @@ static double dot(const double *x, const double *y, breach_idx n)
   return s;
 }
 
-/* A dp = b by conjugate gradients preconditioned with the last Cholesky
- * factorisation: the matrix changes little from step to step, so a stale
- * factor is an excellent preconditioner and a solve costs far less than a
- * factorisation.  When the iterations exceed `refactor_iterations` (or on
- * the first step) the matrix is factorised afresh and solved directly. */
+/* A dp = b by conjugate gradients with the preconditioner of
+ * f->pressure_solver, starting from x (holding the Dirichlet values in its
+ * fixed rows).  Cholesky: the last factorisation of A, an excellent
+ * preconditioner because the matrix changes little from step to step;
+ * when the iterations exceed `refactor_iterations` (or on the first step)
+ * A is factorised afresh and solved directly.  Jacobi: the diagonal of A,
+ * at most n iterations (exact arithmetic converges in n). */
 static int pressure_solve(struct fluid *f)
 {
   const breach_idx n = f->n;
+  const bool chol = f->pressure_solver == FLUID_PRESSURE_CHOLESKY;
   double *r = f->cg_r, *z = f->cg_z, *q = f->cg_p, *Aq = f->cg_q;
-  if (!f->factored) {
+  const double *diag = f->A->val;
+  if (chol && !f->factored) {
     BREACH_CALL(breach_solver_factor(f->solver, f->A));
     f->factored = true;
     return breach_solver_solve(f->solver, f->b, f->dp);
   }
-  /* start from the Dirichlet values already in b (fixed rows) and 0 */
-  for (breach_idx i = 0; i < n; i++) f->dp[i] = f->dfix[i] ? f->b[i] : 0;
   breach_csr_matvec(f->A, f->dp, Aq);
   for (breach_idx i = 0; i < n; i++) r[i] = f->b[i] - Aq[i];
   const double bnorm = sqrt(dot(f->b, f->b, n));
   const double tol = f->cg_tol * (bnorm > 0 ? bnorm : 1.0);
-  BREACH_CALL(breach_solver_solve(f->solver, r, z));
+  if (chol) {
+    BREACH_CALL(breach_solver_solve(f->solver, r, z));
+  } else {
+    for (breach_idx i = 0; i < n; i++) z[i] = r[i] / diag[f->e.diag[i]];
+  }
   memcpy(q, z, (size_t)n * sizeof *q);
   double rz = dot(r, z, n);
   int it = 0;
   while (sqrt(dot(r, r, n)) > tol) {
-    if (++it > f->refactor_iterations) {
+    if (chol && ++it > f->refactor_iterations) {
       f->refactors++;
       BREACH_CALL(breach_solver_factor(f->solver, f->A));
       return breach_solver_solve(f->solver, f->b, f->dp);
     }
+    if (!chol && ++it > n)
+      return BREACH_ERROR(f->ctx, BREACH_ERR_SOLVER, "%s: the Jacobi-"
+                          "preconditioned pressure iterations did not reach "
+                          "the relative residual %g in %ld iterations",
+                          f->name, f->cg_tol, (long)n);
     breach_csr_matvec(f->A, q, Aq);
     double alpha = rz / dot(q, Aq, n);
     for (breach_idx i = 0; i < n; i++) {
       f->dp[i] += alpha * q[i];
       r[i] -= alpha * Aq[i];
     }
-    BREACH_CALL(breach_solver_solve(f->solver, r, z));
+    if (chol) {
+      BREACH_CALL(breach_solver_solve(f->solver, r, z));
+    } else {
+      for (breach_idx i = 0; i < n; i++) z[i] = r[i] / diag[f->e.diag[i]];
+    }
     double rz1 = dot(r, z, n);
     for (breach_idx i = 0; i < n; i++) q[i] = z[i] + rz1 / rz * q[i];
     rz = rz1;
@@ -353,7 +368,15 @@ static int pressure(struct fluid *f, const double *ustar, const double *p,
     f->dp[i] = f->pfixed[i] ? f->pfix[i] - p[i] : 0.0;
   }
   BREACH_CALL(breach_csr_dirichlet(f->ctx, f->A, f->dfix, f->dp, f->b));
-  return pressure_solve(f);
+  /* start from the Dirichlet values and, on the free rows, the last step's
+   * increment with the Jacobi preconditioner (a warm start; the Cholesky
+   * preconditioner gains nothing from it) */
+  const bool warm = f->pressure_solver == FLUID_PRESSURE_JACOBI;
+  for (breach_idx i = 0; i < f->n; i++)
+    f->dp[i] = f->dfix[i] ? f->b[i] : warm ? f->dp_last[i] : 0.0;
+  BREACH_CALL(pressure_solve(f));
+  memcpy(f->dp_last, f->dp, (size_t)f->n * sizeof *f->dp_last);
+  return BREACH_OK;
 }
 
 /* u = u* - dt' n / (rho m) G dp, then the boundary conditions. */

@@ -162,8 +162,11 @@ static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
     "      every: 0.002\n",
     h, 6 * a, 6 * a, 2.5 * a, 2.5 * a, 6 * a, 2.5 * a, 6 * a, 6 * a, 2.5 * a,
     a, 2 * a, c->floor, c->params, 6 * a, DB_PROBE_POINTS);
-  char name[64];
-  snprintf(name, sizeof name, "dambreak-%g-%s", c->res, c->floor);
+  /* one output directory per variant: the parameters' hash in the name */
+  unsigned long hash = 5381;
+  for (const char *q = c->params; *q; q++) hash = hash * 33 + (unsigned char)*q;
+  char name[96];
+  snprintf(name, sizeof name, "dambreak-%g-%s-%lx", c->res, c->floor, hash);
   double t0 = breach_wtime();
   breach_run *run = fluid_run(ctx, name, text);
   r->wall = breach_wtime() - t0;
