@@ -125,14 +125,12 @@ struct db_case {
   const char *params;
 };
 
-/* Run the dam break variant c. */
-static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
-                                struct db_result *r)
+/* The scene text of variant c, and its run name. */
+static inline void dambreak_scene(const struct db_case *c, char *text,
+                                  size_t size, char *name, size_t name_size)
 {
-  memset(r, 0, sizeof *r);
   const double a = DB_A, h = a / c->res;
-  char text[8192];
-  snprintf(text, sizeof text,
+  snprintf(text, size,
     "breach: 1\n"
     "mesh:\n"
     "  geometry:\n"
@@ -165,8 +163,16 @@ static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
   /* one output directory per variant: the parameters' hash in the name */
   unsigned long hash = 5381;
   for (const char *q = c->params; *q; q++) hash = hash * 33 + (unsigned char)*q;
-  char name[96];
-  snprintf(name, sizeof name, "dambreak-%g-%s-%lx", c->res, c->floor, hash);
+  snprintf(name, name_size, "dambreak-%g-%s-%lx", c->res, c->floor, hash);
+}
+
+/* Run the dam break variant c. */
+static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
+                                struct db_result *r)
+{
+  memset(r, 0, sizeof *r);
+  char text[8192], name[96];
+  dambreak_scene(c, text, sizeof text, name, sizeof name);
   double t0 = breach_wtime();
   breach_run *run = fluid_run(ctx, name, text);
   r->wall = breach_wtime() - t0;
