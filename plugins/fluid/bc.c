@@ -5,7 +5,10 @@
  * (noslip, velocity, discharge) win over slip at shared nodes, and among
  * them a later entry wins over an earlier one, so that listing the walls
  * after a lid makes the lid's corners walls.  A pressure condition is kept
- * independently of the velocity condition of the same node. */
+ * independently of the velocity condition of the same node.  A pressure
+ * boundary with a `level` is a reservoir face: p = value + rho g (level -
+ * y) below the level, p = value above it, and the reservoir's surface is
+ * imposed on the level set there. */
 #include "fluid.h"
 
 #include <math.h>
@@ -168,6 +171,7 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
 {
   const struct breach_mesh *m = f->mesh;
   const int d = f->dim;
+  for (breach_idx i = 0; i < f->n; i++) f->res_level[i] = NAN;
   if (!list || breach_snode_kind(list) == BREACH_SNODE_NULL) return BREACH_OK;
   BREACH_CHECK(breach_snode_kind(list) == BREACH_SNODE_SEQ, f->ctx,
                BREACH_ERR_INPUT, "%s: %s: boundaries must be a list of "
@@ -193,10 +197,15 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
       int tag = breach_mesh_group_tag(m, gname, d - 1);
       if (tag < 0) return unknown_group(f, nn, gname, d - 1, "boundary group");
       if ((pass == 1) != (type == FLUID_BC_SLIP)) continue;
-      double u[FLUID_MAX_DIM], p = 0;
+      double u[FLUID_MAX_DIM], p = 0, level = NAN;
+      const breach_snode *ln = breach_snode_get(entry, "level");
+      BREACH_CHECK(!ln || type == FLUID_BC_PRESSURE, f->ctx, BREACH_ERR_INPUT,
+                   "%s: %s: a level applies to pressure boundaries only",
+                   breach_snode_where(ln), f->name);
       if (type == FLUID_BC_PRESSURE) {
         const breach_snode *value = breach_snode_get(entry, "value");
         if (value) BREACH_CALL(breach_snode_double(f->ctx, value, "Pa", &p));
+        if (ln) BREACH_CALL(breach_snode_double(f->ctx, ln, "m", &level));
       } else if (type != FLUID_BC_SLIP) {
         BREACH_CALL(entry_velocity(f, entry, type, tag, u));
       }
@@ -206,8 +215,16 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
         for (int c = 0; c < d; c++) {
           breach_idx i = m->bface[(size_t)b * (size_t)d + (size_t)c];
           if (type == FLUID_BC_PRESSURE) {
+            const double y = m->x[(size_t)i * (size_t)d + (size_t)(d - 1)];
             f->pfixed[i] = 1;
             f->pfix[i] = p;
+            if (ln) {
+              f->pfix[i] += f->rho * fabs(f->g[d - 1]) * fmax(level - y, 0.0);
+              f->res_level[i] = level;
+              for (int a = 0; a < d; a++)
+                f->res_normal[(size_t)i * (size_t)d + (size_t)a] +=
+                    m->bface_area[b] * nrm[a];
+            }
           } else if (type == FLUID_BC_SLIP) {
             if (f->node_bc[i] == FLUID_NODE_FIXED) continue;
             f->node_bc[i] = FLUID_NODE_SLIP;
@@ -298,34 +315,72 @@ int fluid_materials_read(struct fluid *f, const breach_snode *list)
   return BREACH_OK;
 }
 
-void fluid_boundary_flux(const struct fluid *f, const double *u, double *in,
-                         double *out)
+void fluid_bc_level_set(const struct fluid *f, const double *u, double *phi)
 {
   const struct breach_mesh *m = f->mesh;
   const int d = f->dim;
-  const double *phi = breach_field_data(f->f_phi, 0);
-  *in = 0;
-  *out = 0;
+  for (breach_idx i = 0; i < f->n; i++) {
+    if (isnan(f->res_level[i])) continue;
+    const double y = m->x[(size_t)i * (size_t)d + (size_t)(d - 1)];
+    double un = 0;
+    for (int a = 0; a < d; a++)
+      un += u[(size_t)i * (size_t)d + (size_t)a] *
+            f->res_normal[(size_t)i * (size_t)d + (size_t)a];
+    /* entering water carries the reservoir's surface in; leaving water
+     * keeps its own, which the reservoir submerges below its level */
+    phi[i] = un < 0 ? y - f->res_level[i] : fmin(phi[i], y - f->res_level[i]);
+  }
+}
+
+/* A node of a velocity or pressure boundary that lets water through. */
+static bool open_node(const struct fluid *f, breach_idx i)
+{
+  const int d = f->dim;
+  if (f->pfixed[i]) return true;
+  if (f->node_bc[i] != FLUID_NODE_FIXED) return false;
+  for (int a = 0; a < d; a++)
+    if (f->ufix[(size_t)i * (size_t)d + (size_t)a] != 0) return true;
+  return false;
+}
+
+void fluid_boundary_flux(struct fluid *f, const double *ustar)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  const struct breach_csr *A = f->A;
+  /* int N_i N_j over a face, as a fraction of its measure: i = j and
+   * i != j (linear segment: 1/3, 1/6; linear triangle: 1/6, 1/12) */
+  const double w_same = d == 2 ? 1.0 / 3.0 : 1.0 / 6.0;
+  const double w_other = d == 2 ? 1.0 / 6.0 : 1.0 / 12.0;
+  for (breach_idx i = 0; i < f->n; i++) f->bface_flux[i] = 0;
   for (breach_idx b = 0; b < m->n_bfaces; b++) {
     const breach_idx *v = m->bface + (size_t)b * (size_t)d;
-    bool open = false;
-    double q = 0, wet = 0;
+    const double *nrm = m->bface_normal + (size_t)b * (size_t)d;
+    double un[FLUID_MAX_DIM];
     for (int c = 0; c < d; c++) {
-      breach_idx i = v[c];
-      open = open || f->pfixed[i] ||
-             (f->node_bc[i] == FLUID_NODE_FIXED &&
-              (f->ufix[(size_t)i * (size_t)d] != 0 ||
-               f->ufix[(size_t)i * (size_t)d + (size_t)(d - 1)] != 0 ||
-               (d == 3 && f->ufix[(size_t)i * (size_t)d + 1] != 0)));
+      un[c] = 0;
       for (int a = 0; a < d; a++)
-        q += u[(size_t)i * (size_t)d + (size_t)a] *
-             m->bface_normal[(size_t)b * (size_t)d + (size_t)a] / d;
-      wet += phi[i] < 0 ? 1.0 / d : 0.0;
+        un[c] += ustar[(size_t)v[c] * (size_t)d + (size_t)a] * nrm[a];
     }
-    if (!open) continue;
-    /* only the wet part of a face carries water */
-    double flux = q * m->bface_area[b] * wet;
-    if (flux < 0) *in -= flux;
-    else *out += flux;
+    for (int c = 0; c < d; c++) {
+      if (!open_node(f, v[c])) continue;
+      double s = 0;
+      for (int e = 0; e < d; e++) s += (e == c ? w_same : w_other) * un[e];
+      f->bface_flux[v[c]] += s * m->bface_area[b];
+    }
   }
+  /* the rows' residuals: node i's continuity is not enforced where its
+   * pressure is given, and what it lacks is what leaves through it */
+  double in = 0, out = 0;
+  for (breach_idx i = 0; i < f->n; i++) {
+    if (f->layer[i] != 0 || !open_node(f, i)) continue;
+    double r = -f->b_full[i];
+    for (breach_idx k = A->row_ptr[i]; k < A->row_ptr[i + 1]; k++)
+      r += f->a_full[k] * f->dp[A->col[k]];
+    double q = f->bface_flux[i] - r / f->rho;
+    if (q < 0) in -= q;
+    else out += q;
+  }
+  f->flux_in = in;
+  f->flux_out = out;
 }

@@ -76,6 +76,10 @@ struct fluid {
   unsigned char *pfixed;   /* pressure given (outlet) */
   double *pfix;            /* n */
   bool has_pfix;           /* some boundary gives the pressure */
+  /* reservoir faces (pressure with a `level`): hydrostatic pressure below
+   * the level, and the reservoir's surface imposed on phi (bc.c) */
+  double *res_level;       /* n: [m] reservoir level, NAN: none */
+  double *res_normal;      /* n * dim: outward normal (area-weighted sum) */
   bool pinned;             /* no pressure condition and no dry node:
                               node 0 holds p = 0 */
 
@@ -115,6 +119,14 @@ struct fluid {
   double *cg_r, *cg_z, *cg_p, *cg_q; /* n: CG vectors */
   long cg_iterations, refactors;
 
+  /* consistent boundary flux (bc.c): the pressure rows before the
+   * Dirichlet conditions, and the face integrals of N_i u.n */
+  double *a_full;          /* A->row_ptr[n] values */
+  double *b_full;          /* n */
+  double *bface_flux;      /* n [m^d/s] */
+  double flux_in, flux_out; /* [m^d/s] of the last step (consistent) */
+  double rate_in, rate_out; /* [m^d/s] of the last accepted step */
+
   /* volume ledger: cumulative boundary volumes, series per accepted step */
   breach_series *ledger;
   double dt_last;          /* [s] step of the last advance */
@@ -147,10 +159,17 @@ void fluid_levelset_convect(struct fluid *f, const double *u,
 void fluid_redistance(struct fluid *f, double *phi);
 /* [m^d] pore water volume: porosity times the volume where phi < 0. */
 double fluid_water_volume(const struct fluid *f, const double *phi);
-/* [m^d/s] volume flux in (> 0) and out (< 0) through the boundary faces
- * with a velocity or pressure condition, at the velocity u. */
-void fluid_boundary_flux(const struct fluid *f, const double *u,
-                         double *in, double *out);
+/* [m^d/s] flux_in and flux_out of the step just taken through the wet
+ * nodes of velocity and pressure boundaries, consistent with the discrete
+ * continuity equation: at node i, int N_i u*.n over the boundary faces
+ * minus the residual of the node's pressure row before its Dirichlet
+ * condition (zero where continuity is enforced).  ustar is the predicted
+ * velocity the pressure step corrected (docs/theory-fluid.md). */
+void fluid_boundary_flux(struct fluid *f, const double *ustar);
+/* Impose the reservoirs' surfaces on phi: phi = y - level where the water
+ * enters through a reservoir face, and at most y - level elsewhere on it
+ * (the face is wet below the level; above it a seepage face may form). */
+void fluid_bc_level_set(const struct fluid *f, const double *u, double *phi);
 
 /* Shift phi by a constant so that the pore water volume is `target`. */
 void fluid_volume_correct(struct fluid *f, double *phi, double target);

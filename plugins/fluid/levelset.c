@@ -127,7 +127,7 @@ static int alloc_work(struct fluid *f)
 {
   const size_t n = (size_t)f->n, d = (size_t)f->dim;
   double **vec[] = {&f->ufix, &f->u0, &f->uk, &f->acc, &f->rhs, &f->pic,
-                    &f->pip};
+                    &f->pip, &f->res_normal};
   for (size_t k = 0; k < sizeof vec / sizeof *vec; k++) {
     *vec[k] = calloc(n * d, sizeof **vec[k]);
     if (!*vec[k]) return BREACH_ERR_NOMEM;
@@ -135,7 +135,8 @@ static int alloc_work(struct fluid *f)
   double **sc[] = {&f->pfix, &f->por_n, &f->por_d, &f->por_s, &f->por_sec,
                    &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b, &f->p0,
                    &f->phik, &f->phir, &f->lsproj, &f->lstau, &f->dist,
-                   &f->ptarget, &f->cg_r, &f->cg_z, &f->cg_p, &f->cg_q};
+                   &f->ptarget, &f->cg_r, &f->cg_z, &f->cg_p, &f->cg_q,
+                   &f->res_level, &f->b_full, &f->bface_flux};
   for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
     *sc[k] = calloc(n, sizeof **sc[k]);
     if (!*sc[k]) return BREACH_ERR_NOMEM;
@@ -221,6 +222,9 @@ static int fluid_init(void *state, double t0)
                                            f->mesh->n2n, 1, &f->A));
   BREACH_CALL(breach_solver_create(f->ctx, BREACH_SOLVER_CHOLMOD, f->A,
                                    &f->solver));
+  f->a_full = calloc((size_t)f->A->row_ptr[f->n], sizeof *f->a_full);
+  BREACH_CHECK(f->a_full, f->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+               f->name);
   f->stored0 = fluid_water_volume(f, breach_field_data(f->f_phi, 0));
   char series[256];
   snprintf(series, sizeof series, "%s-volume", f->name);
@@ -263,10 +267,10 @@ static int fluid_accept(void *state, double t)
 {
   struct fluid *f = state;
   f->steps++;
-  double in, out;
-  fluid_boundary_flux(f, breach_field_data(f->f_u, 0), &in, &out);
-  f->inflow += in * f->dt_last;
-  f->outflow += out * f->dt_last;
+  f->rate_in = f->flux_in;
+  f->rate_out = f->flux_out;
+  f->inflow += f->flux_in * f->dt_last;
+  f->outflow += f->flux_out * f->dt_last;
   if (!f->ledger) return BREACH_OK;
   double row[4] = {t, f->inflow, f->outflow,
                    fluid_water_volume(f, breach_field_data(f->f_phi, 0))};
@@ -277,7 +281,7 @@ static int fluid_accept(void *state, double t)
 static int fluid_save(void *state, breach_checkpoint *cp)
 {
   const struct fluid *f = state;
-  double v[3] = {f->inflow, f->outflow, f->stored0};
+  double v[5] = {f->inflow, f->outflow, f->stored0, f->rate_in, f->rate_out};
   long counters[2] = {f->steps, f->rejected};
   BREACH_CALL(breach_checkpoint_put(cp, "ledger", v, sizeof v));
   return breach_checkpoint_put(cp, "counters", counters, sizeof counters);
@@ -286,7 +290,7 @@ static int fluid_save(void *state, breach_checkpoint *cp)
 static int fluid_load(void *state, breach_checkpoint *cp)
 {
   struct fluid *f = state;
-  double v[3];
+  double v[5];
   long counters[2];
   size_t bytes = sizeof v;
   BREACH_CALL(breach_checkpoint_get(cp, "ledger", v, &bytes));
@@ -295,6 +299,8 @@ static int fluid_load(void *state, breach_checkpoint *cp)
   f->inflow = v[0];
   f->outflow = v[1];
   f->stored0 = v[2];
+  f->rate_in = v[3];
+  f->rate_out = v[4];
   f->steps = counters[0];
   f->rejected = counters[1];
   return BREACH_OK;
@@ -329,7 +335,9 @@ static void fluid_destroy(void *state)
                     f->pfix, f->por_n, f->por_d, f->por_s, f->por_sec,
                     f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis,
                     f->p0, f->phik, f->phir, f->lsproj, f->lstau, f->dist,
-                    f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q};
+                    f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q,
+                    f->res_level, f->res_normal, f->a_full, f->b_full,
+                    f->bface_flux};
   for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
   free(f->slip_k);
   free(f->node_bc);

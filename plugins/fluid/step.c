@@ -307,6 +307,9 @@ static int pressure(struct fluid *f, const double *ustar, const double *p,
     f->dfix[i] = f->pfixed[i] || (f->pinned && i == 0);
     f->dp[i] = f->pfixed[i] ? f->pfix[i] - p[i] : 0.0;
   }
+  /* the rows before their Dirichlet conditions give the boundary flux */
+  memcpy(f->a_full, val, (size_t)f->A->row_ptr[f->n] * sizeof *val);
+  memcpy(f->b_full, f->b, (size_t)f->n * sizeof *f->b);
   BREACH_CALL(breach_csr_dirichlet(f->ctx, f->A, f->dfix, f->dp, f->b));
   return pressure_solve(f);
 }
@@ -393,12 +396,12 @@ int fluid_step(struct fluid *f, double t, double dt)
       fluid_redistance(f, phi);
       breach_timer_stop(f->t_redist);
     }
-    if (f->conserve_volume && f->n_active > 0) {
-      double in, out;
-      fluid_boundary_flux(f, f->u0, &in, &out);
+    fluid_bc_level_set(f, f->u0, phi);
+    /* this step's boundary flux is known after its pressure step only:
+     * the last step's stands in for it */
+    if (f->conserve_volume && f->n_active > 0)
       fluid_volume_correct(f, phi, f->stored0 + f->inflow - f->outflow +
-                                       (in - out) * dt);
-    }
+                                       (f->rate_in - f->rate_out) * dt);
     fluid_layers(f, phi);
   }
 
@@ -420,6 +423,7 @@ int fluid_step(struct fluid *f, double t, double dt)
   /* 7. correction */
   memcpy(f->uk, u, nd * sizeof *f->uk);
   correct(f, f->uk, dt, u);
+  fluid_boundary_flux(f, f->uk);
   for (breach_idx i = 0; i < f->n; i++) p[i] = f->p0[i] + f->dp[i];
   return BREACH_OK;
 }
