@@ -106,23 +106,41 @@ static void slip_add(struct fluid *f, breach_idx i, const double *nrm)
   f->slip_k[i]++;
 }
 
-/* Length (2D) or area (3D) and mean outward normal of the faces of tag. */
+/* Mean outward normal of the faces of tag, and the measure through which
+ * a unit velocity -normal at the group's nodes carries water in the
+ * discrete continuity equation: int (sum of the group's N_i) n.normal over
+ * every boundary face touching the group, so that the faces next to the
+ * group (whose other nodes are walls) count with their share and the
+ * imposed discharge is the one that enters (bc.c: fluid_boundary_flux). */
 static void group_measure(const struct fluid *f, int tag, double *area,
                           double *normal)
 {
   const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
   *area = 0;
-  for (int a = 0; a < f->dim; a++) normal[a] = 0;
+  for (int a = 0; a < d; a++) normal[a] = 0;
   for (breach_idx b = 0; b < m->n_bfaces; b++) {
     if (m->bface_tag[b] != tag) continue;
-    *area += m->bface_area[b];
-    for (int a = 0; a < f->dim; a++)
-      normal[a] += m->bface_area[b] * m->bface_normal[(size_t)b * (size_t)f->dim + (size_t)a];
+    for (int a = 0; a < d; a++)
+      normal[a] += m->bface_area[b] * m->bface_normal[(size_t)b * (size_t)d + (size_t)a];
   }
   double len = 0;
-  for (int a = 0; a < f->dim; a++) len += normal[a] * normal[a];
+  for (int a = 0; a < d; a++) len += normal[a] * normal[a];
   len = sqrt(len);
-  for (int a = 0; a < f->dim; a++) normal[a] = len > 0 ? normal[a] / len : 0;
+  for (int a = 0; a < d; a++) normal[a] = len > 0 ? normal[a] / len : 0;
+  for (breach_idx i = 0; i < f->n; i++) f->mark[i] = 0;
+  for (breach_idx b = 0; b < m->n_bfaces; b++)
+    if (m->bface_tag[b] == tag)
+      for (int c = 0; c < d; c++) f->mark[m->bface[(size_t)b * (size_t)d + (size_t)c]] = 1;
+  for (breach_idx b = 0; b < m->n_bfaces; b++) {
+    double nn = 0, share = 0;
+    for (int a = 0; a < d; a++)
+      nn += normal[a] * m->bface_normal[(size_t)b * (size_t)d + (size_t)a];
+    for (int c = 0; c < d; c++)
+      share += f->mark[m->bface[(size_t)b * (size_t)d + (size_t)c]] ? 1.0 / d : 0.0;
+    *area += share * nn * m->bface_area[b];
+  }
+  for (breach_idx i = 0; i < f->n; i++) f->mark[i] = 0;
 }
 
 /* Read one entry's velocity: [m/s] vector, or the discharge as a uniform
@@ -332,17 +350,6 @@ void fluid_bc_level_set(const struct fluid *f, const double *u, double *phi)
   }
 }
 
-/* A node of a velocity or pressure boundary that lets water through. */
-static bool open_node(const struct fluid *f, breach_idx i)
-{
-  const int d = f->dim;
-  if (f->pfixed[i]) return true;
-  if (f->node_bc[i] != FLUID_NODE_FIXED) return false;
-  for (int a = 0; a < d; a++)
-    if (f->ufix[(size_t)i * (size_t)d + (size_t)a] != 0) return true;
-  return false;
-}
-
 void fluid_boundary_flux(struct fluid *f, const double *ustar)
 {
   const struct breach_mesh *m = f->mesh;
@@ -363,20 +370,24 @@ void fluid_boundary_flux(struct fluid *f, const double *ustar)
         un[c] += ustar[(size_t)v[c] * (size_t)d + (size_t)a] * nrm[a];
     }
     for (int c = 0; c < d; c++) {
-      if (!open_node(f, v[c])) continue;
       double s = 0;
       for (int e = 0; e < d; e++) s += (e == c ? w_same : w_other) * un[e];
       f->bface_flux[v[c]] += s * m->bface_area[b];
     }
   }
-  /* the rows' residuals: node i's continuity is not enforced where its
-   * pressure is given, and what it lacks is what leaves through it */
+  /* every wet boundary node, walls included: a wall node next to an inlet
+   * node carries a share of its flux.  Where the pressure is given the
+   * node's continuity is not enforced, and the residual of its row is what
+   * leaves through it besides int N_i u*.n */
   double in = 0, out = 0;
   for (breach_idx i = 0; i < f->n; i++) {
-    if (f->layer[i] != 0 || !open_node(f, i)) continue;
-    double r = -f->b_full[i];
-    for (breach_idx k = A->row_ptr[i]; k < A->row_ptr[i + 1]; k++)
-      r += f->a_full[k] * f->dp[A->col[k]];
+    if (f->layer[i] != 0 || (f->bface_flux[i] == 0 && !f->pfixed[i])) continue;
+    double r = 0;
+    if (f->pfixed[i]) {
+      r = -f->b_full[i];
+      for (breach_idx k = A->row_ptr[i]; k < A->row_ptr[i + 1]; k++)
+        r += f->a_full[k] * f->dp[A->col[k]];
+    }
     double q = f->bface_flux[i] - r / f->rho;
     if (q < 0) in -= q;
     else out += q;

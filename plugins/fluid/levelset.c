@@ -266,6 +266,11 @@ static int fluid_advance(void *state, double t, double dt)
 static int fluid_accept(void *state, double t)
 {
   struct fluid *f = state;
+  if (f->ledger && f->steps == 0) {
+    /* the start, so that the series alone closes the balance */
+    double row0[4] = {t - f->dt_last, 0, 0, f->stored0};
+    BREACH_CALL(breach_series_row(f->ledger, row0));
+  }
   f->steps++;
   f->rate_in = f->flux_in;
   f->rate_out = f->flux_out;

@@ -23,9 +23,7 @@
  * q is measured twice: by the volume ledger (its consistent boundary flux,
  * over the last DUP_WINDOW seconds) and by the horizontal Darcy velocity
  * integrated over the wet part of three vertical sections. */
-#include "fluid-test.h"
-
-#include <stdio.h>
+#include "fluid-ledger.h"
 
 #define DUP_RHO 1000.0    /* [kg/m^3] water */
 #define DUP_MU 1e-3       /* [Pa s] water */
@@ -70,32 +68,6 @@ static double surface(breach_run *run, double x)
     yprev = p[1];
   }
   return DUP_TOP;
-}
-
-/* Ledger rates [m^2/s] in, out and of the stored volume over the last
- * `window` seconds of the series (t, inflow, outflow, stored); 1 if read. */
-static int ledger_rates(const char *dir, double window, double *in,
-                        double *out, double *stored)
-{
-  char file[4300], line[512];
-  snprintf(file, sizeof file, "%s/series-water-volume.csv", dir);
-  FILE *fp = fopen(file, "r");
-  if (!fp) return 0;
-  static double rows[200000][4];
-  int n = 0;
-  while (fgets(line, sizeof line, fp) && n < 200000)
-    if (sscanf(line, "%lf,%lf,%lf,%lf", &rows[n][0], &rows[n][1], &rows[n][2],
-               &rows[n][3]) == 4)
-      n++;
-  fclose(fp);
-  if (n < 2) return 0;
-  int a = n - 1;
-  while (a > 0 && rows[a][0] > rows[n - 1][0] - window) a--;
-  double dt = rows[n - 1][0] - rows[a][0];
-  *in = (rows[n - 1][1] - rows[a][1]) / dt;
-  *out = (rows[n - 1][2] - rows[a][2]) / dt;
-  *stored = (rows[n - 1][3] - rows[a][3]) / dt;
-  return 1;
 }
 
 int main(void)
@@ -155,7 +127,7 @@ int main(void)
     T_CHECK(fabs(err) < DUP_TOL);
     T_CHECK(spread < DUP_TOL);
     double in = NAN, out = NAN, ds = NAN;
-    T_CHECK(ledger_rates(run->output_dir, DUP_WINDOW, &in, &out, &ds));
+    T_CHECK(fluid_ledger(run->output_dir, "water", DUP_WINDOW, &in, &out, &ds, NULL));
     printf("  ledger over the last %g s: in %.5f, out %.5f m^2/s (out - in "
            "%+.3f %%, stored %+.2e m^2/s); in vs Dupuit %+.2f %%\n",
            DUP_WINDOW, in, out, 100 * (out - in) / in, ds,

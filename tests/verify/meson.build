@@ -14,6 +14,7 @@ verify_tests += {
 # water: fluid-levelset, porous dam
 verify_tests += {
   'fluid-dupuit' : files('fluid-dupuit.c'),
+  'fluid-ledger' : files('fluid-ledger.c'),
 }
 
 # structure: constitutive laws
