@@ -138,7 +138,7 @@ static int alloc_work(struct fluid *f)
 {
   const size_t n = (size_t)f->n, d = (size_t)f->dim;
   double **vec[] = {&f->ufix, &f->u0, &f->uk, &f->acc, &f->rhs, &f->pic,
-                    &f->pip};
+                    &f->pip, &f->res_normal};
   for (size_t k = 0; k < sizeof vec / sizeof *vec; k++) {
     *vec[k] = calloc(n * d, sizeof **vec[k]);
     if (!*vec[k]) return BREACH_ERR_NOMEM;
@@ -147,7 +147,8 @@ static int alloc_work(struct fluid *f)
                    &f->alpha, &f->tauc, &f->taup, &f->dp, &f->b, &f->p0,
                    &f->phik, &f->phir, &f->lsproj, &f->lstau, &f->dist,
                    &f->ptarget, &f->cg_r, &f->cg_z, &f->cg_p, &f->cg_q,
-                   &f->wall_area, &f->beta, &f->dp_last};
+                   &f->wall_area, &f->beta, &f->dp_last,
+                   &f->res_level, &f->b_full, &f->bface_flux};
   for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
     *sc[k] = calloc(n, sizeof **sc[k]);
     if (!*sc[k]) return BREACH_ERR_NOMEM;
@@ -233,6 +234,9 @@ static int fluid_init(void *state, double t0)
                                            f->mesh->n2n, 1, &f->A));
   BREACH_CALL(breach_solver_create(f->ctx, BREACH_SOLVER_CHOLMOD, f->A,
                                    &f->solver));
+  f->a_full = calloc((size_t)f->A->row_ptr[f->n], sizeof *f->a_full);
+  BREACH_CHECK(f->a_full, f->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+               f->name);
   f->stored0 = fluid_water_volume(f, breach_field_data(f->f_phi, 0));
   char series[256];
   snprintf(series, sizeof series, "%s-volume", f->name);
@@ -274,11 +278,16 @@ static int fluid_advance(void *state, double t, double dt)
 static int fluid_accept(void *state, double t)
 {
   struct fluid *f = state;
+  if (f->ledger && f->steps == 0) {
+    /* the start, so that the series alone closes the balance */
+    double row0[4] = {t - f->dt_last, 0, 0, f->stored0};
+    BREACH_CALL(breach_series_row(f->ledger, row0));
+  }
   f->steps++;
-  double in, out;
-  fluid_boundary_flux(f, breach_field_data(f->f_u, 0), &in, &out);
-  f->inflow += in * f->dt_last;
-  f->outflow += out * f->dt_last;
+  f->rate_in = f->flux_in;
+  f->rate_out = f->flux_out;
+  f->inflow += f->flux_in * f->dt_last;
+  f->outflow += f->flux_out * f->dt_last;
   if (!f->ledger) return BREACH_OK;
   double row[4] = {t, f->inflow, f->outflow,
                    fluid_water_volume(f, breach_field_data(f->f_phi, 0))};
@@ -289,7 +298,7 @@ static int fluid_accept(void *state, double t)
 static int fluid_save(void *state, breach_checkpoint *cp)
 {
   const struct fluid *f = state;
-  double v[3] = {f->inflow, f->outflow, f->stored0};
+  double v[5] = {f->inflow, f->outflow, f->stored0, f->rate_in, f->rate_out};
   long counters[2] = {f->steps, f->rejected};
   BREACH_CALL(breach_checkpoint_put(cp, "ledger", v, sizeof v));
   return breach_checkpoint_put(cp, "counters", counters, sizeof counters);
@@ -298,7 +307,7 @@ static int fluid_save(void *state, breach_checkpoint *cp)
 static int fluid_load(void *state, breach_checkpoint *cp)
 {
   struct fluid *f = state;
-  double v[3];
+  double v[5];
   long counters[2];
   size_t bytes = sizeof v;
   BREACH_CALL(breach_checkpoint_get(cp, "ledger", v, &bytes));
@@ -307,6 +316,8 @@ static int fluid_load(void *state, breach_checkpoint *cp)
   f->inflow = v[0];
   f->outflow = v[1];
   f->stored0 = v[2];
+  f->rate_in = v[3];
+  f->rate_out = v[4];
   f->steps = counters[0];
   f->rejected = counters[1];
   return BREACH_OK;
@@ -342,7 +353,9 @@ static void fluid_destroy(void *state)
                     f->alpha, f->tauc, f->taup, f->dp, f->b, f->slip_basis,
                     f->p0, f->phik, f->phir, f->lsproj, f->lstau, f->dist,
                     f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q,
-                    f->wall_area, f->beta, f->dp_last};
+                    f->wall_area, f->beta, f->dp_last,
+                    f->res_level, f->res_normal, f->a_full, f->b_full,
+                    f->bface_flux};
   for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
   free(f->slip_k);
   free(f->node_bc);
