@@ -6,6 +6,7 @@
  * with `build/breach bench fluid`.  Each case has its own function so that
  * main runs them one after the other. */
 #include "../verify/fluid-dambreak.h"
+#include "fluid-dupuit-bench.h"
 
 #define BENCH_LEVELS 3
 
@@ -71,5 +72,6 @@ static void bench_dambreak(void)
 int main(void)
 {
   bench_dambreak();
+  bench_dupuit();
   return t_done("bench/fluid");
 }
