@@ -102,6 +102,9 @@ struct fluid {
   int *layer;             /* 0 wet, k dry layer k, -1 inactive */
   double *p0, *phik, *phir, *lsproj, *lstau, *dist, *ptarget;
   unsigned char *known, *mark;
+  breach_idx *cut_elems;  /* n_elems: elements a volume shift can cut */
+  double *vol_el;         /* n_elems: [m^d] pore water per element */
+  long *set_time, *eval_time; /* n: re-distancing clocks (see surface.c) */
   breach_idx *queue;
 
   /* porous nodes: batched law evaluation */
@@ -116,6 +119,9 @@ struct fluid {
   double *tauc, *taup;           /* n: stabilisation [s] */
   double *dp, *b;                /* n: pressure increment, right-hand side */
   unsigned char *dfix;           /* n: Dirichlet rows of the Poisson problem */
+  breach_idx n_free;
+  breach_idx *free_rows;         /* the other rows, ascending */
+  breach_idx *all_rows;          /* 0, 1, ..., n - 1 */
   struct breach_csr *A;
   breach_solver *solver;
   enum fluid_pressure_solver pressure_solver;
@@ -132,7 +138,7 @@ struct fluid {
   double inflow, outflow;  /* [m^d] since the start */
   double stored0;          /* [m^d] pore water at the start */
 
-  breach_timer *t_mom, *t_pres, *t_ls, *t_redist, *t_extra;
+  breach_timer *t_mom, *t_pres, *t_ls, *t_redist, *t_extra, *t_vol;
   long steps, rejected;
 };
 

@@ -164,6 +164,16 @@ static int alloc_work(struct fluid *f)
   f->queue = calloc(n, sizeof *f->queue);
   f->known = calloc(n, 1);
   f->mark = calloc(n, 1);
+  f->free_rows = calloc(n, sizeof *f->free_rows);
+  f->all_rows = calloc(n, sizeof *f->all_rows);
+  f->cut_elems = calloc((size_t)f->mesh->n_elems, sizeof *f->cut_elems);
+  f->vol_el = calloc((size_t)f->mesh->n_elems, sizeof *f->vol_el);
+  f->set_time = calloc(n, sizeof *f->set_time);
+  f->eval_time = calloc(n, sizeof *f->eval_time);
+  if (!f->free_rows || !f->all_rows || !f->cut_elems || !f->vol_el || !f->set_time ||
+      !f->eval_time)
+    return BREACH_ERR_NOMEM;
+  for (size_t i = 0; i < n; i++) f->all_rows[i] = (breach_idx)i;
   if (!f->slip_basis || !f->slip_k || !f->node_bc || !f->pfixed || !f->dfix ||
       !f->active || !f->porous || !f->band || !f->layer || !f->queue ||
       !f->known || !f->mark)
@@ -244,6 +254,7 @@ static int fluid_init(void *state, double t0)
   f->t_ls = breach_timer_get(f->ctx, "fluid/levelset");
   f->t_redist = breach_timer_get(f->ctx, "fluid/redistance");
   f->t_extra = breach_timer_get(f->ctx, "fluid/extrapolate");
+  f->t_vol = breach_timer_get(f->ctx, "fluid/volume");
   return BREACH_OK;
 }
 
@@ -355,6 +366,12 @@ static void fluid_destroy(void *state)
   free(f->queue);
   free(f->known);
   free(f->mark);
+  free(f->free_rows);
+  free(f->all_rows);
+  free(f->cut_elems);
+  free(f->vol_el);
+  free(f->set_time);
+  free(f->eval_time);
   breach_solver_destroy(&f->solver);
   breach_csr_destroy(&f->A);
 }

@@ -242,12 +242,30 @@ static void momentum(struct fluid *f, const double *p, const double *us,
   fluid_bc_apply(f, ustar);
 }
 
-/* Sum of x_i y_i in index order (the same for any thread count). */
-static double dot(const double *x, const double *y, breach_idx n)
+/* Sum of x_i y_i over the rows `rows` (ascending; the same for any thread
+ * count). */
+static double dot_rows(const double *x, const double *y, const breach_idx *rows,
+                       breach_idx nr)
 {
   double s = 0;
-  for (breach_idx i = 0; i < n; i++) s += x[i] * y[i];
+  for (breach_idx q = 0; q < nr; q++) s += x[rows[q]] * y[rows[q]];
   return s;
+}
+
+/* y = A x on the rows `rows` only (each row in CSR order, as
+ * breach_csr_matvec). */
+static void matvec_rows(const struct breach_csr *A, const double *x, double *y,
+                        const breach_idx *rows, breach_idx nr)
+{
+  const breach_idx *rp = A->row_ptr, *col = A->col;
+  const double *val = A->val;
+#pragma omp parallel for schedule(static)
+  for (breach_idx q = 0; q < nr; q++) {
+    const breach_idx i = rows[q];
+    double s = 0;
+    for (breach_idx k = rp[i]; k < rp[i + 1]; k++) s += val[k] * x[col[k]];
+    y[i] = s;
+  }
 }
 
 /* A dp = b by conjugate gradients with the preconditioner of
@@ -256,7 +274,10 @@ static double dot(const double *x, const double *y, breach_idx n)
  * preconditioner because the matrix changes little from step to step;
  * when the iterations exceed `refactor_iterations` (or on the first step)
  * A is factorised afresh and solved directly.  Jacobi: the diagonal of A,
- * at most n iterations (exact arithmetic converges in n). */
+ * at most n_free iterations (exact arithmetic converges in n_free), on
+ * the free rows only: breach_csr_dirichlet has decoupled them from the
+ * fixed rows, whose residual is zero, so the iterates are those of the
+ * whole system at the cost of the wet set. */
 static int pressure_solve(struct fluid *f)
 {
   const breach_idx n = f->n;
@@ -268,42 +289,56 @@ static int pressure_solve(struct fluid *f)
     f->factored = true;
     return breach_solver_solve(f->solver, f->b, f->dp);
   }
-  breach_csr_matvec(f->A, f->dp, Aq);
-  for (breach_idx i = 0; i < n; i++) r[i] = f->b[i] - Aq[i];
-  const double bnorm = sqrt(dot(f->b, f->b, n));
+  /* the Cholesky preconditioner (a factor of an earlier matrix with other
+   * fixed rows) couples every row: iterate on all of them */
+  const breach_idx *rows = chol ? f->all_rows : f->free_rows;
+  const breach_idx nr = chol ? n : f->n_free;
+  const double bnorm = sqrt(dot_rows(f->b, f->b, f->all_rows, n));
+  matvec_rows(f->A, f->dp, Aq, rows, nr);
+  for (breach_idx k = 0; k < nr; k++) r[rows[k]] = f->b[rows[k]] - Aq[rows[k]];
   const double tol = f->cg_tol * (bnorm > 0 ? bnorm : 1.0);
   if (chol) {
     BREACH_CALL(breach_solver_solve(f->solver, r, z));
   } else {
-    for (breach_idx i = 0; i < n; i++) z[i] = r[i] / diag[f->e.diag[i]];
+    for (breach_idx k = 0; k < nr; k++) {
+      const breach_idx i = rows[k];
+      z[i] = r[i] / diag[f->e.diag[i]];
+    }
   }
-  memcpy(q, z, (size_t)n * sizeof *q);
-  double rz = dot(r, z, n);
+  for (breach_idx k = 0; k < nr; k++) q[rows[k]] = z[rows[k]];
+  double rz = dot_rows(r, z, rows, nr);
   int it = 0;
-  while (sqrt(dot(r, r, n)) > tol) {
+  while (sqrt(dot_rows(r, r, rows, nr)) > tol) {
     if (chol && ++it > f->refactor_iterations) {
       f->refactors++;
       BREACH_CALL(breach_solver_factor(f->solver, f->A));
       return breach_solver_solve(f->solver, f->b, f->dp);
     }
-    if (!chol && ++it > n)
+    if (!chol && ++it > nr)
       return BREACH_ERROR(f->ctx, BREACH_ERR_SOLVER, "%s: the Jacobi-"
                           "preconditioned pressure iterations did not reach "
                           "the relative residual %g in %ld iterations",
-                          f->name, f->cg_tol, (long)n);
-    breach_csr_matvec(f->A, q, Aq);
-    double alpha = rz / dot(q, Aq, n);
-    for (breach_idx i = 0; i < n; i++) {
+                          f->name, f->cg_tol, (long)nr);
+    matvec_rows(f->A, q, Aq, rows, nr);
+    double alpha = rz / dot_rows(q, Aq, rows, nr);
+    for (breach_idx k = 0; k < nr; k++) {
+      const breach_idx i = rows[k];
       f->dp[i] += alpha * q[i];
       r[i] -= alpha * Aq[i];
     }
     if (chol) {
       BREACH_CALL(breach_solver_solve(f->solver, r, z));
     } else {
-      for (breach_idx i = 0; i < n; i++) z[i] = r[i] / diag[f->e.diag[i]];
+      for (breach_idx k = 0; k < nr; k++) {
+        const breach_idx i = rows[k];
+        z[i] = r[i] / diag[f->e.diag[i]];
+      }
     }
-    double rz1 = dot(r, z, n);
-    for (breach_idx i = 0; i < n; i++) q[i] = z[i] + rz1 / rz * q[i];
+    double rz1 = dot_rows(r, z, rows, nr);
+    for (breach_idx k = 0; k < nr; k++) {
+      const breach_idx i = rows[k];
+      q[i] = z[i] + rz1 / rz * q[i];
+    }
     rz = rz1;
   }
   f->cg_iterations += it;
@@ -372,8 +407,11 @@ static int pressure(struct fluid *f, const double *ustar, const double *p,
    * increment with the Jacobi preconditioner (a warm start; the Cholesky
    * preconditioner gains nothing from it) */
   const bool warm = f->pressure_solver == FLUID_PRESSURE_JACOBI;
-  for (breach_idx i = 0; i < f->n; i++)
+  f->n_free = 0;
+  for (breach_idx i = 0; i < f->n; i++) {
     f->dp[i] = f->dfix[i] ? f->b[i] : warm ? f->dp_last[i] : 0.0;
+    if (!f->dfix[i]) f->free_rows[f->n_free++] = i;
+  }
   BREACH_CALL(pressure_solve(f));
   memcpy(f->dp_last, f->dp, (size_t)f->n * sizeof *f->dp_last);
   return BREACH_OK;
@@ -463,9 +501,11 @@ int fluid_step(struct fluid *f, double t, double dt)
     }
     if (f->conserve_volume && f->n_active > 0) {
       double in, out;
+      breach_timer_start(f->t_vol);
       fluid_boundary_flux(f, f->u0, &in, &out);
       fluid_volume_correct(f, phi, f->stored0 + f->inflow - f->outflow +
                                        (in - out) * dt);
+      breach_timer_stop(f->t_vol);
     }
     fluid_layers(f, phi);
   }

@@ -295,11 +295,16 @@ void fluid_redistance(struct fluid *f, double *phi)
    * elements, so a layer is parallel and independent of thread count */
   breach_idx nq = 0;
   for (breach_idx i = 0; i < f->n; i++)
-    if (known[i]) f->queue[nq++] = i;
+    if (known[i]) {
+      f->queue[nq++] = i;
+      f->set_time[i] = 0;
+    }
   if (nq == 0) return;
   const breach_idx seeds = nq;
   breach_idx start = 0;
+  long layer = 0;
   while (start < nq) {
+    layer++;
     breach_idx end = nq;
     breach_idx first = nq;
     for (breach_idx q = start; q < end; q++) {
@@ -318,6 +323,7 @@ void fluid_redistance(struct fluid *f, double *phi)
       for (breach_idx e = m->n2e_ptr[i]; e < m->n2e_ptr[i + 1]; e++)
         best = fmin(best, eikonal(f, m->n2e[e], i, dist, known));
       dist[i] = best;
+      f->set_time[i] = f->eval_time[i] = layer;
     }
     for (breach_idx q = first; q < nq; q++) {
       known[f->queue[q]] = 1;
@@ -328,12 +334,31 @@ void fluid_redistance(struct fluid *f, double *phi)
   /* A node reached in graph layer k may lie in elements whose other nodes
    * are in layer k too; its first value came from fewer known nodes and
    * can be too large.  Sweeps in layer order with every node known let
-   * such values fall to the element-wise solution (values only decrease). */
+   * such values fall to the element-wise solution (values only decrease).
+   * An element whose other nodes have not changed since the node was last
+   * evaluated gives the value already taken, so only elements with a node
+   * set at or after that evaluation are solved again (set_time and
+   * eval_time: the layer number in the outward pass, then one tick per
+   * evaluation); the result is that of solving every element. */
+  long clock = layer;
   for (int sweep = 0; sweep < FLUID_REDIST_SWEEPS; sweep++)
     for (breach_idx q = seeds; q < nq; q++) {
       breach_idx i = f->queue[q];
-      for (breach_idx e = m->n2e_ptr[i]; e < m->n2e_ptr[i + 1]; e++)
-        dist[i] = fmin(dist[i], eikonal(f, m->n2e[e], i, dist, known));
+      const long seen = f->eval_time[i];
+      f->eval_time[i] = ++clock;
+      for (breach_idx e = m->n2e_ptr[i]; e < m->n2e_ptr[i + 1]; e++) {
+        const breach_idx el = m->n2e[e];
+        const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+        bool fresh = false;
+        for (int k = 0; k < nv; k++)
+          fresh = fresh || (v[k] != i && f->set_time[v[k]] >= seen);
+        if (!fresh) continue;
+        const double di = eikonal(f, el, i, dist, known);
+        if (di < dist[i]) {
+          dist[i] = di;
+          f->set_time[i] = clock;
+        }
+      }
     }
   for (breach_idx i = 0; i < f->n; i++)
     if (isfinite(dist[i])) phi[i] = phi[i] < 0 ? -dist[i] : dist[i];
@@ -375,21 +400,27 @@ static double negative_fraction(const double *v, int nv)
   return fmin(1, fmax(0, frac));
 }
 
-double fluid_water_volume(const struct fluid *f, const double *phi)
+/* [m^d] pore water volume of element el. */
+static double element_water(const struct fluid *f, const double *por,
+                            const double *phi, breach_idx el)
 {
   const struct breach_mesh *m = f->mesh;
   const int nv = f->dim + 1;
+  const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+  double val[FLUID_MAX_DIM + 1], nbar = 0;
+  for (int k = 0; k < nv; k++) {
+    val[k] = phi[v[k]];
+    nbar += por[v[k]] / nv;
+  }
+  return nbar * m->elem_volume[el] * negative_fraction(val, nv);
+}
+
+double fluid_water_volume(const struct fluid *f, const double *phi)
+{
   const double *por = breach_field_data(f->f_n, 0);
   double vol = 0;
-  for (breach_idx el = 0; el < m->n_elems; el++) {
-    const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
-    double val[FLUID_MAX_DIM + 1], nbar = 0;
-    for (int k = 0; k < nv; k++) {
-      val[k] = phi[v[k]];
-      nbar += por[v[k]] / nv;
-    }
-    vol += nbar * m->elem_volume[el] * negative_fraction(val, nv);
-  }
+  for (breach_idx el = 0; el < f->mesh->n_elems; el++)
+    vol += element_water(f, por, phi, el);
   return vol;
 }
 
@@ -493,6 +524,19 @@ int fluid_initial_read(struct fluid *f, const breach_snode *node)
   return BREACH_OK;
 }
 
+/* [m^d] pore water volume of phi from the per-element volumes f->vol_el,
+ * refreshed on the elements cut[0..nc) only; summed in element order as
+ * fluid_water_volume, so that both give the same bits. */
+static double split_water(struct fluid *f, const double *por,
+                          const double *phi, breach_idx nc)
+{
+  for (breach_idx q = 0; q < nc; q++)
+    f->vol_el[f->cut_elems[q]] = element_water(f, por, phi, f->cut_elems[q]);
+  double vol = 0;
+  for (breach_idx el = 0; el < f->mesh->n_elems; el++) vol += f->vol_el[el];
+  return vol;
+}
+
 void fluid_volume_correct(struct fluid *f, double *phi, double target)
 {
   /* secant on V(phi + delta) = target; V falls as delta grows.  A few
@@ -501,21 +545,43 @@ void fluid_volume_correct(struct fluid *f, double *phi, double target)
   /* [1] first secant step, as a fraction of the smallest element height:
    * small next to the drift it corrects, large next to round-off */
   const double first_step = 1e-3;
+  /* [1] at most a tenth of an element per step: the correction only
+   * undoes the small drift of one step */
+  const double max_shift = 0.1;
+  /* [1] margin on the largest shift when sorting elements out: the
+   * classification must hold for every trial shift */
+  const double margin = 2.0;
   const double h = f->e.hmin[f->active[0]];
-  double d0 = 0, v0 = fluid_water_volume(f, phi);
+  const double reach = margin * fmax(first_step, max_shift) * h;
+  const struct breach_mesh *m = f->mesh;
+  const int nv = f->dim + 1;
+  const double *por = breach_field_data(f->f_n, 0);
+  /* an element that no trial shift can cut keeps its volume (all of its
+   * pore volume when wet, nothing when dry): only the others are
+   * integrated again at each secant iteration */
+  breach_idx nc = 0;
+  for (breach_idx el = 0; el < m->n_elems; el++) {
+    const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < nv; k++) {
+      lo = fmin(lo, phi[v[k]]);
+      hi = fmax(hi, phi[v[k]]);
+    }
+    f->vol_el[el] = element_water(f, por, phi, el);
+    if (lo < reach && hi >= -reach) f->cut_elems[nc++] = el;
+  }
+  double d0 = 0, v0 = 0;
+  for (breach_idx el = 0; el < m->n_elems; el++) v0 += f->vol_el[el];
   double d1 = first_step * h, v1;
   for (breach_idx i = 0; i < f->n; i++) phi[i] += d1;
-  v1 = fluid_water_volume(f, phi);
+  v1 = split_water(f, por, phi, nc);
   for (int it = 0; it < ITERATIONS && v1 != v0; it++) {
     double d2 = d1 + (target - v1) * (d1 - d0) / (v1 - v0);
-    /* [1] at most a tenth of an element per step: the correction only
-     * undoes the small drift of one step */
-    const double max_shift = 0.1;
     d2 = fmax(-max_shift * h, fmin(max_shift * h, d2));
     for (breach_idx i = 0; i < f->n; i++) phi[i] += d2 - d1;
     d0 = d1;
     v0 = v1;
     d1 = d2;
-    v1 = fluid_water_volume(f, phi);
+    v1 = split_water(f, por, phi, nc);
   }
 }

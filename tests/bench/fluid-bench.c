@@ -9,12 +9,56 @@
 
 #define BENCH_LEVELS 3
 
-/* One dam break in a fresh context (timers start at zero). */
-static void bench_run(const struct db_case *c, struct db_result *r)
+/* The module's phase timers, in the order of the phase table. */
+static const char *const PHASES[] = {"fluid/momentum", "fluid/pressure",
+                                     "fluid/levelset", "fluid/redistance",
+                                     "fluid/extrapolate", "fluid/volume"};
+#define N_PHASES (sizeof PHASES / sizeof *PHASES)
+
+/* One dam break in a fresh context (timers start at zero); the phase
+ * times [s] into phase (N_PHASES values) unless it is NULL. */
+static void bench_run_phases(const struct db_case *c, struct db_result *r,
+                             double *phase)
 {
   breach_ctx *ctx = t_ctx();
   dambreak_run(ctx, c, r);
+  for (size_t k = 0; phase && k < N_PHASES; k++)
+    phase[k] = breach_timer_total(breach_timer_get(ctx, PHASES[k]));
   breach_ctx_destroy(&ctx);
+}
+
+static void bench_run(const struct db_case *c, struct db_result *r)
+{
+  bench_run_phases(c, r, NULL);
+}
+
+/* Where the time of the default dam break goes: the phase timers at three
+ * resolutions beside the front figures (to show that a speed-up leaves
+ * the answer in place). */
+static void bench_phases(void)
+{
+  const double res[BENCH_LEVELS] = {8, 12, 18};
+  struct db_result r[BENCH_LEVELS];
+  double ph[BENCH_LEVELS][N_PHASES];
+  for (int k = 0; k < BENCH_LEVELS; k++) {
+    const struct db_case c = {res[k], "wall_law", ""};
+    bench_run_phases(&c, &r[k], ph[k]);
+  }
+  const double zf = r[BENCH_LEVELS - 1].z3;
+  printf("\nphase times of the dam break (default parameters, to t = 0.19 s)\n"
+         "%8s %6s %8s %8s %8s %8s %8s %8s %8s %8s %9s %8s %8s\n", "h", "steps",
+         "wall [s]", "momentum", "pressure", "levelset", "redist", "extrap",
+         "volume", "rest", "Z(T=3)", "vs fine", "dZ/dT");
+  for (int k = 0; k < BENCH_LEVELS; k++) {
+    double rest = r[k].wall;
+    for (size_t q = 0; q < N_PHASES; q++) rest -= ph[k][q];
+    printf("  a/%-4g %6ld %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f "
+           "%9.4f %7.2f%% %8.4f\n", res[k], r[k].steps, r[k].wall, ph[k][0],
+           ph[k][1], ph[k][2], ph[k][3], ph[k][4], ph[k][5], rest, r[k].z3,
+           100 * fabs(r[k].z3 - zf) / zf, r[k].speed);
+    T_CHECK(r[k].ok);
+  }
+  printf("(rest: mesh, output, probes and the scheduler)\n");
 }
 
 /* The dam-break tables. */
@@ -68,8 +112,16 @@ static void bench_dambreak(void)
   }
 }
 
-int main(void)
+/* `bench fluid [phases|tables]`: one part, or all of them. */
+int main(int argc, char **argv)
 {
-  bench_dambreak();
+  const char *part = argc > 1 ? argv[1] : "all";
+  const bool all = strcmp(part, "all") == 0;
+  if (!all && strcmp(part, "phases") != 0 && strcmp(part, "tables") != 0) {
+    fprintf(stderr, "bench-fluid: unknown part '%s' (phases, tables)\n", part);
+    return 2;
+  }
+  if (all || strcmp(part, "phases") == 0) bench_phases();
+  if (all || strcmp(part, "tables") == 0) bench_dambreak();
   return t_done("bench/fluid");
 }
