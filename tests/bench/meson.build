@@ -43,3 +43,14 @@ test('bench/fluid',
   env : bench_env,
   depends : breach_plugin_targets,
   timeout : 900)
+
+# water: ARKODE's explicit stepper against the hand-written RK4 loop
+test('bench/fluid-rk',
+  executable('bench-fluid-rk', 'fluid-rk-bench.c',
+    include_directories : include_directories('../verify'),
+    dependencies : [test_common_dep, sundials_dep],
+    export_dynamic : true),
+  suite : 'bench',
+  env : bench_env,
+  depends : breach_plugin_targets,
+  timeout : 300)
