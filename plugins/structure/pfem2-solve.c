@@ -376,6 +376,12 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->law_rate = calloc((size_t)m->n_elems, sizeof *s->law_rate);
   s->law_pressure = calloc((size_t)m->n_elems, sizeof *s->law_pressure);
   s->law_mu = calloc((size_t)m->n_elems, sizeof *s->law_mu);
+  const size_t ring = (size_t)(s->anderson_depth > 0 ? s->anderson_depth : 1) *
+                      (size_t)m->n_elems;
+  s->aa_x = calloc((size_t)m->n_elems, sizeof *s->aa_x);
+  s->aa_f = calloc((size_t)m->n_elems, sizeof *s->aa_f);
+  s->aa_dx = calloc(ring, sizeof *s->aa_dx);
+  s->aa_df = calloc(ring, sizeof *s->aa_df);
   s->node_weight = calloc((size_t)m->n_nodes, sizeof *s->node_weight);
   s->elem_penr = calloc((size_t)m->n_elems, sizeof *s->elem_penr);
   s->fixed_step = calloc(nd, 1);
@@ -385,7 +391,8 @@ int pfem2_solve_setup(struct pfem2 *s)
   BREACH_CHECK(s->fixed_step && s->fixed_step_value && s->elem_active &&
                s->node_active && s->elem_penr && s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
                s->slip_nn && s->diag_pos && s->elem_mu && s->law_elems &&
-               s->law_rate && s->law_pressure && s->law_mu && s->node_weight,
+               s->law_rate && s->law_pressure && s->law_mu && s->node_weight &&
+               s->aa_x && s->aa_f && s->aa_dx && s->aa_df,
                s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
   for (breach_idx n = 0; n < m->n_nodes; n++)
     for (int a = 0; a < dim; a++)
@@ -432,6 +439,10 @@ void pfem2_solve_destroy(struct pfem2 *s)
   free(s->law_rate);
   free(s->law_pressure);
   free(s->law_mu);
+  free(s->aa_x);
+  free(s->aa_f);
+  free(s->aa_dx);
+  free(s->aa_df);
   free(s->node_weight);
   free(s->elem_penr);
   free(s->fixed_step);
@@ -441,6 +452,84 @@ void pfem2_solve_destroy(struct pfem2 *s)
 }
 
 /* ---- nonlinear step ---- */
+
+/* [1] ridge added to the diagonal of the Anderson least-squares normal
+ * equations, relative to their largest diagonal entry: differences that
+ * are dependent to this level carry no information and would only
+ * amplify round-off */
+#define ANDERSON_RIDGE 1e-10
+
+/* One Anderson (type II) update of the fixed point x = G(x) over n
+ * entries, with f = G(x) - x given: x is replaced by
+ *     x + w f - sum_j gamma_j (dx_j + w df_j),
+ * gamma minimising |f - sum_j gamma_j df_j| over the last anderson_depth
+ * differences of iterates and residuals of this step (w the relaxation;
+ * with no history, or depth 0, the relaxed Picard step x + w f).  A
+ * least-squares problem that is not positive definite after the ridge
+ * drops the history. */
+static void anderson_mix(struct pfem2 *s, size_t n, double *x, const double *f)
+{
+  const int depth = s->anderson_depth;
+  const double w = s->relaxation;
+  double fnorm = 0;
+  for (size_t k = 0; k < n; k++) fnorm += f[k] * f[k];
+  /* a residual that grew means the mixing extrapolated beyond where the
+   * law is near linear (the switch between rigid and yielded states):
+   * restart from the relaxed Picard step */
+  if (s->aa_count >= 0 && fnorm > s->aa_fnorm) s->aa_count = -1;
+  s->aa_fnorm = fnorm;
+  if (depth > 0 && s->aa_count >= 0) {
+    const size_t slot = (size_t)(s->aa_count % depth) * n;
+    for (size_t k = 0; k < n; k++) {
+      s->aa_dx[slot + k] = x[k] - s->aa_x[k];
+      s->aa_df[slot + k] = f[k] - s->aa_f[k];
+    }
+    s->aa_count++;
+  } else {
+    s->aa_count = 0;
+  }
+  memcpy(s->aa_x, x, n * sizeof *x);
+  memcpy(s->aa_f, f, n * sizeof *f);
+  const int mk = s->aa_count < depth ? s->aa_count : depth;
+  double G[PFEM2_ANDERSON_MAX][PFEM2_ANDERSON_MAX + 1], gamma[PFEM2_ANDERSON_MAX];
+  bool ok = mk > 0;
+  double big = 0;
+  for (int i = 0; i < mk; i++) {
+    const double *di = s->aa_df + (size_t)i * n;
+    for (int j = 0; j <= i; j++) {
+      const double *dj = s->aa_df + (size_t)j * n;
+      double g = 0;
+      for (size_t k = 0; k < n; k++) g += di[k] * dj[k];
+      G[i][j] = G[j][i] = g;
+    }
+    double b = 0;
+    for (size_t k = 0; k < n; k++) b += di[k] * f[k];
+    G[i][mk] = b;
+    big = fmax(big, G[i][i]);
+  }
+  for (int i = 0; i < mk; i++) G[i][i] += ANDERSON_RIDGE * big;
+  /* elimination without pivoting: the matrix is symmetric positive
+   * definite when the differences are independent */
+  for (int k = 0; k < mk && ok; k++) {
+    ok = G[k][k] > ANDERSON_RIDGE * big && big > 0;
+    for (int i = k + 1; i < mk && ok; i++) {
+      double q = G[i][k] / G[k][k];
+      for (int j = k; j <= mk; j++) G[i][j] -= q * G[k][j];
+    }
+  }
+  for (int i = mk - 1; i >= 0 && ok; i--) {
+    double v = G[i][mk];
+    for (int j = i + 1; j < mk; j++) v -= G[i][j] * gamma[j];
+    gamma[i] = v / G[i][i];
+  }
+  if (!ok) s->aa_count = 0;
+  for (size_t k = 0; k < n; k++) {
+    double v = x[k] + w * f[k];
+    for (int j = 0; j < mk && ok; j++)
+      v -= gamma[j] * (s->aa_dx[(size_t)j * n + k] + w * s->aa_df[(size_t)j * n + k]);
+    x[k] = v;
+  }
+}
 
 /* Equivalent strain rate sqrt(2 D:D) and mean pressure of every element
  * from the current iterate; then the rockfill viscosity of every element
@@ -485,13 +574,23 @@ static int update_viscosity(struct pfem2 *s, const double *phase)
     .n = n, .strain_rate = s->law_rate, .pressure = s->law_pressure};
   const struct breach_constitutive_result out = {.viscosity = s->law_mu};
   BREACH_CALL(breach_constitutive_eval(s->law, &in, &out));
-  /* relaxed in log space from the last iterate (or step): the viscosity
-   * spans orders of magnitude between rigid and yielded states */
-  const double w = s->relaxation;
-  for (size_t k = 0; k < n; k++) {
-    double *mu = &s->elem_mu[s->law_elems[k]];
-    *mu = *mu > 0 ? exp((1.0 - w) * log(*mu) + w * log(s->law_mu[k])) : s->law_mu[k];
+  /* the fixed point is sought in x = log(mu): the viscosity spans eight
+   * orders of magnitude between rigid and yielded states.  The first
+   * evaluation of a run has no iterate yet and takes the law's value. */
+  bool first = false;
+  for (size_t k = 0; k < n && !first; k++) first = !(s->elem_mu[s->law_elems[k]] > 0);
+  if (first) {
+    for (size_t k = 0; k < n; k++) s->elem_mu[s->law_elems[k]] = s->law_mu[k];
+    s->aa_count = -1;
+    return BREACH_OK;
   }
+  for (size_t k = 0; k < n; k++) {
+    double x = log(s->elem_mu[s->law_elems[k]]);
+    s->law_rate[k] = x;                      /* reused: x of this iterate */
+    s->law_pressure[k] = log(s->law_mu[k]) - x; /* reused: residual f */
+  }
+  anderson_mix(s, n, s->law_rate, s->law_pressure);
+  for (size_t k = 0; k < n; k++) s->elem_mu[s->law_elems[k]] = exp(s->law_rate[k]);
   return BREACH_OK;
 }
 
@@ -757,6 +856,7 @@ int pfem2_solve_step(struct pfem2 *s, double t, double dt)
   const double u_floor = sqrt(g) * dt, p_floor = s->density[PFEM2_ROCK] * sqrt(g) * hmin;
   bool converged = false;
   s->change = INFINITY;
+  s->aa_count = -1;
   int it = 0;
   while (it < s->max_iterations && !converged) {
     it++;

@@ -53,6 +53,10 @@ static const struct breach_param pfem2_params[] = {
    "share of the newly evaluated apparent viscosity taken per nonlinear "
    "iteration (geometric mean with the last one): damps the oscillation "
    "between rigid and yielded states; 1 is plain Picard"},
+  {"anderson_depth", BREACH_PARAM_INT, NULL, "2", 0, PFEM2_ANDERSON_MAX, 0, NULL, 0,
+   "past iterates combined by Anderson mixing of the log-viscosity fixed "
+   "point (0: relaxed Picard only); relaxed Picard stalls near a relative "
+   "change of 1e-3 in the collapse, which lets sub-yield zones creep"},
   {"max_iterations", BREACH_PARAM_INT, NULL, "20", 1, 1000, 0, NULL, 0,
    "nonlinear iterations per step before the step is retried smaller"},
   {"max_failures", BREACH_PARAM_INT, NULL, "4", 1, 100, 0, NULL, 0,
@@ -193,6 +197,7 @@ static int pfem2_create(void *state, const struct breach_env *env)
   s->tolerance = breach_param_double(p, "tolerance");
   s->max_iterations = (int)breach_param_int(p, "max_iterations");
   s->relaxation = breach_param_double(p, "relaxation");
+  s->anderson_depth = (int)breach_param_int(p, "anderson_depth");
   s->max_failures = (int)breach_param_int(p, "max_failures");
   s->pic = breach_param_double(p, "pic");
   s->reseed = breach_param_bool(p, "reseed");

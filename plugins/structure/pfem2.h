@@ -62,6 +62,10 @@ struct pfem2 {
   double tolerance;         /* [1] relative change ending the iteration */
   int max_iterations;
   double relaxation;        /* [1] share of the new viscosity per iteration */
+  int anderson_depth;       /* past iterates of the Anderson mixing, 0: none */
+/* largest anderson_depth: the least-squares problem is solved on the
+ * stack, and more history than this only mixes stale iterates */
+#define PFEM2_ANDERSON_MAX 20
   int max_failures;         /* consecutive rejected steps before giving up */
   double pic;               /* [1] PIC share of the particle update */
   bool reseed;
@@ -117,6 +121,13 @@ struct pfem2 {
   double *elem_rate, *elem_pressure; /* n_elems: law inputs */
   breach_idx *law_elems;    /* elements holding rockfill, for the batch */
   double *law_rate, *law_pressure, *law_mu;
+  /* Anderson mixing of x = log(viscosity) over the law's elements:
+   * aa_x, aa_f the last iterate and its residual log(mu_law) - x, aa_dx,
+   * aa_df anderson_depth rings of their differences (n_elems each) */
+  double *aa_x, *aa_f, *aa_dx, *aa_df;
+  int aa_count;             /* differences held in the rings this step,
+                               -1: no last iterate */
+  double aa_fnorm;          /* squared norm of the last residual */
   double *node_weight;      /* n_nodes: lumped volume */
   double *elem_penr;        /* n_elems: condensed pressure enrichment [Pa] */
 

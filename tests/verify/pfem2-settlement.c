@@ -16,7 +16,7 @@ int main(void)
   const double phis[] = {30.0, 40.0};
   for (int k = 0; k < 2; k++) {
     struct slope_result r;
-    if (slope_run(ctx, SETTLE_H, phis[k], SETTLE_END, &r)) continue;
+    if (slope_run(ctx, 2, SETTLE_H, phis[k], SETTLE_END, &r)) continue;
     printf("  settlement phi = %g deg, h = %g m: %ld elements, %ld particles, "
            "%ld steps (smallest %.2g s), %.2f s wall: slope %.1f deg (error "
            "%+.1f deg)\n", phis[k], SETTLE_H, r.elements, r.particles,
