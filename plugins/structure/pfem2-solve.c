@@ -553,8 +553,9 @@ static int update_viscosity(struct pfem2 *s, const double *phase)
     double p = 0, p_w = 0;
     for (int k = 0; k < nv; k++) {
       const double *u = s->sol + (size_t)c[k] * (size_t)B;
+      const double *v = s->start_pending ? s->node_vel + (size_t)c[k] * (size_t)dim : u;
       for (int i = 0; i < dim; i++)
-        for (int j = 0; j < dim; j++) G[i][j] += u[i] * grad[k * dim + j];
+        for (int j = 0; j < dim; j++) G[i][j] += v[i] * grad[k * dim + j];
       p += u[dim] / nv;
       if (pw) p_w += pw[c[k]] / nv;
     }
@@ -576,11 +577,17 @@ static int update_viscosity(struct pfem2 *s, const double *phase)
   BREACH_CALL(breach_constitutive_eval(s->law, &in, &out));
   /* the fixed point is sought in x = log(mu): the viscosity spans eight
    * orders of magnitude between rigid and yielded states.  The first
-   * evaluation of a run has no iterate yet and takes the law's value. */
+   * evaluation of a run has no viscosity to start from and no pressure
+   * yet (the law at p' = 0 is the yielded viscosity mu_s, water-like); the
+   * second takes the law at the pressure of that first solve and the strain
+   * rate of the state before the step (at rest: the rigid limit), the
+   * starting point relaxed Picard otherwise needs some twenty iterations to
+   * climb to from mu_s. */
   bool first = false;
   for (size_t k = 0; k < n && !first; k++) first = !(s->elem_mu[s->law_elems[k]] > 0);
-  if (first) {
+  if (first || s->start_pending) {
     for (size_t k = 0; k < n; k++) s->elem_mu[s->law_elems[k]] = s->law_mu[k];
+    s->start_pending = first;
     s->aa_count = -1;
     return BREACH_OK;
   }

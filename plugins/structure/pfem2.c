@@ -53,10 +53,11 @@ static const struct breach_param pfem2_params[] = {
    "share of the newly evaluated apparent viscosity taken per nonlinear "
    "iteration (geometric mean with the last one): damps the oscillation "
    "between rigid and yielded states; 1 is plain Picard"},
-  {"anderson_depth", BREACH_PARAM_INT, NULL, "2", 0, PFEM2_ANDERSON_MAX, 0, NULL, 0,
+  {"anderson_depth", BREACH_PARAM_INT, NULL, "0", 0, PFEM2_ANDERSON_MAX, 0, NULL, 0,
    "past iterates combined by Anderson mixing of the log-viscosity fixed "
-   "point (0: relaxed Picard only); relaxed Picard stalls near a relative "
-   "change of 1e-3 in the collapse, which lets sub-yield zones creep"},
+   "point (0: relaxed Picard only); 2 cuts the iterations per step at "
+   "tolerance 1e-3 by a third but can fail the first step of a run from "
+   "rest (docs/theory-pfem2.md)"},
   {"max_iterations", BREACH_PARAM_INT, NULL, "20", 1, 1000, 0, NULL, 0,
    "nonlinear iterations per step before the step is retried smaller"},
   {"max_failures", BREACH_PARAM_INT, NULL, "4", 1, 100, 0, NULL, 0,

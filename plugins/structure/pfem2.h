@@ -128,6 +128,8 @@ struct pfem2 {
   int aa_count;             /* differences held in the rings this step,
                                -1: no last iterate */
   double aa_fnorm;          /* squared norm of the last residual */
+  bool start_pending;       /* the next law evaluation is the run's second:
+                               strain rate of the state before the step */
   double *node_weight;      /* n_nodes: lumped volume */
   double *elem_penr;        /* n_elems: condensed pressure enrichment [Pa] */
 

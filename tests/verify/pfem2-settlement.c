@@ -1,14 +1,18 @@
 /* Settlement of a vertical rockfill slope (VALIDATION.md case 2) on the
  * coarse mesh (0.10 m) for phi = 30 and 40 deg: the slope the particles
  * settle to is compared with phi.  The case's +-2 deg target is for the
- * finest of three meshes (tests/bench/pfem2-bench.c runs them); here the
- * coarse mesh must come within SETTLE_TOL. */
+ * finest of three meshes (tests/bench/pfem2-bench.c runs them) and is not
+ * met: the slope stands 4 to 6 deg below phi on every mesh, in 2D and 3D
+ * (docs/theory-pfem2.md); here the coarse mesh must come within
+ * SETTLE_TOL. */
 #include "pfem2-slope.h"
 
 #define SETTLE_H 0.1        /* [m] coarse mesh of the case */
 #define SETTLE_END 2.0      /* [s] the collapse is over after about 1 s */
 #define SETTLE_DT_MAX 0.01  /* [s] the module's dt_max in the scene */
-#define SETTLE_TOL 6.0      /* [deg] what the coarse mesh reaches (30 deg: -5.3) */
+/* [deg] what the coarse mesh reaches (30 deg: -4.7, 40 deg: +2.8; the
+ * coarse figures move by +-5 deg with the details of the iteration) */
+#define SETTLE_TOL 6.0
 
 int main(void)
 {
