@@ -56,8 +56,20 @@ static int unknown_group(struct fluid *f, const breach_snode *where,
     return BREACH_ERROR(f->ctx, BREACH_ERR_INPUT, "%s: %s: the mesh has no %s "
                         "'%s' (did you mean '%s'?)", breach_snode_where(where),
                         f->name, what, name, best);
+  /* nothing close: name what there is, so that a group missing from the
+   * mesh (an inlet the mesh file does not tag) is told from a typo */
+  char have[FLUID_MESSAGE_BYTES];
+  size_t len = 0;
+  have[0] = '\0';
+  for (int g = 0; g < f->mesh->n_groups && len < sizeof have; g++) {
+    if (f->mesh->groups[g].dim != dim) continue;
+    int w = snprintf(have + len, sizeof have - len, "%s'%s'", len ? ", " : "",
+                     f->mesh->groups[g].name);
+    if (w > 0) len += (size_t)w;
+  }
   return BREACH_ERROR(f->ctx, BREACH_ERR_INPUT, "%s: %s: the mesh has no %s "
-                      "'%s'", breach_snode_where(where), f->name, what, name);
+                      "'%s' (it has %s)", breach_snode_where(where), f->name,
+                      what, name, len ? have : "none");
 }
 
 static int parse_type(struct fluid *f, const breach_snode *n,

@@ -74,6 +74,7 @@ expect_error "missing plugin" "missing-plugin.yaml:[0-9]+:[0-9]+: no module plug
 expect_error "plugin of another ABI" "abi-plugin.yaml:[0-9]+:[0-9]+: .*ABI 2.0" check "$data/abi-plugin.yaml"
 expect_error "plugin error" "injected error in drop" run -p none -o "$tmp/plugin-error" "$data/plugin-error.yaml"
 expect_error "plugin NaN" "NaN at point" run -p none -o "$tmp/plugin-nan" "$data/plugin-nan.yaml"
+expect_error "water outside the mesh" "fluid-water-outside.yaml:[0-9]+:[0-9]+: fluid-levelset: initial water box 0.*holds no node" run -p none -f -o "$tmp/water-outside" "$data/fluid-water-outside.yaml"
 
 if [ "$failures" -ne 0 ]; then
   echo "cli: $failures failure(s)"

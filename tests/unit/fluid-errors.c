@@ -1,15 +1,14 @@
-/* fluid-levelset: every bad input gives one line naming where it is. */
+/* fluid-levelset: every bad input gives one line naming where it is and a
+ * nonzero status: boundary groups the mesh lacks (an inlet or outlet),
+ * porosity outside (0, 1], a negative diameter, initial water outside the
+ * mesh, a resistance law that returns NaN. */
 #include "run.h"
 #include "test.h"
 
 #include <string.h>
 
-/* Open and run a tank scene whose module parameters end with `params`. */
-static int run_scene(breach_ctx *ctx, const char *name, const char *params)
-{
-  char text[4096];
-  snprintf(text, sizeof text,
-    "breach: 1\n"
+/* The mesh part of a 2D unit square tank with the boundary group walls. */
+static const char *const MESH_2D =
     "mesh:\n"
     "  geometry:\n"
     "    dim: 2\n"
@@ -17,12 +16,32 @@ static int run_scene(breach_ctx *ctx, const char *name, const char *params)
     "    polygons:\n"
     "      - {region: water, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}\n"
     "    boundaries:\n"
-    "      - {name: walls, from: [0, 0], to: [1, 0]}\n"
+    "      - {name: walls, from: [0, 0], to: [1, 0]}\n";
+/* The same as a 3D unit cube, as coarse as it goes. */
+static const char *const MESH_3D =
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 3\n"
+    "    size: 0.5\n"
+    "    boxes:\n"
+    "      - {region: water, min: [0, 0, 0], max: [1, 1, 1]}\n"
+    "    boundaries:\n"
+    "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n";
+
+/* Open and run a tank scene on `mesh` whose module parameters end with
+ * `params`.  Both meshes take 8 lines, so the parameters start on line 14. */
+static int run_mesh(breach_ctx *ctx, const char *name, const char *mesh,
+                    const char *params)
+{
+  char text[4096];
+  snprintf(text, sizeof text,
+    "breach: 1\n"
+    "%s"
     "time: {end: 0.05, dt_max: 0.01}\n"
     "modules:\n"
     "  - plugin: fluid-levelset\n"
     "    params:\n"
-    "%s", params);
+    "%s", mesh, params);
   char file[64], out[4200];
   snprintf(file, sizeof file, "%s.yaml", name);
   const char *scene = t_write_file(t_tmpdir(), file, text);
@@ -37,50 +56,89 @@ static int run_scene(breach_ctx *ctx, const char *name, const char *params)
   return rc;
 }
 
+static int run_scene(breach_ctx *ctx, const char *name, const char *params)
+{
+  return run_mesh(ctx, name, MESH_2D, params);
+}
+
+/* T_ERR, and the message is a single line. */
+#define T_ERR1(ctx, expr, code, needle)                                       \
+  do {                                                                        \
+    int rc_ = (expr);                                                         \
+    T_CHECK_MSG(!strchr(breach_error_message(ctx), '\n'),                     \
+                "message of %s spans lines: %s", #expr,                       \
+                breach_error_message(ctx));                                   \
+    T_ERR(ctx, rc_, code, needle);                                            \
+  } while (0)
+
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
   T_OK(ctx, run_scene(ctx, "good",
        "      initial: {level: 0.5}\n"
        "      boundaries: [{name: walls, type: slip}]\n"));
-  T_ERR(ctx, run_scene(ctx, "group",
+  T_ERR1(ctx, run_scene(ctx, "group",
         "      boundaries: [{name: wals, type: slip}]\n"),
         BREACH_ERR_INPUT, "group.yaml:14:27: fluid-levelset: the mesh has no "
         "boundary group 'wals' (did you mean 'walls'?)");
-  T_ERR(ctx, run_scene(ctx, "type",
+  T_ERR1(ctx, run_scene(ctx, "inlet",
+        "      boundaries: [{name: inlet, type: discharge, value: 0.1}]\n"),
+        BREACH_ERR_INPUT, "inlet.yaml:14:27: fluid-levelset: the mesh has no "
+        "boundary group 'inlet' (it has 'walls')");
+  T_ERR1(ctx, run_scene(ctx, "outlet",
+        "      boundaries: [{name: walls, type: slip}, {name: outlet, "
+        "type: pressure}]\n"),
+        BREACH_ERR_INPUT, "outlet.yaml:14:54: fluid-levelset: the mesh has no "
+        "boundary group 'outlet' (it has 'walls')");
+  T_ERR1(ctx, run_scene(ctx, "type",
         "      boundaries: [{name: walls, type: slp}]\n"),
         BREACH_ERR_INPUT, "boundary type 'slp' is not one of");
-  T_ERR(ctx, run_scene(ctx, "region",
+  T_ERR1(ctx, run_scene(ctx, "region",
         "      materials: [{region: watr, porosity: 0.4, diameter: 0.03}]\n"),
         BREACH_ERR_INPUT, "the mesh has no region 'watr' (did you mean "
         "'water'?)");
-  T_ERR(ctx, run_scene(ctx, "porosity",
+  T_ERR1(ctx, run_scene(ctx, "porosity",
         "      materials: [{region: water, porosity: 1.5, diameter: 0.03}]\n"),
         BREACH_ERR_INPUT, "porosity.yaml:14:45: fluid-levelset: porosity must "
         "lie in (0, 1], got 1.5");
-  T_ERR(ctx, run_scene(ctx, "diameter",
+  T_ERR1(ctx, run_scene(ctx, "porosity0",
+        "      materials: [{region: water, porosity: 0, diameter: 0.03}]\n"),
+        BREACH_ERR_INPUT, "porosity0.yaml:14:45: fluid-levelset: porosity "
+        "must lie in (0, 1], got 0");
+  T_ERR1(ctx, run_scene(ctx, "porosityneg",
+        "      materials: [{region: water, porosity: -0.4, diameter: 0.03}]\n"),
+        BREACH_ERR_INPUT, "porosityneg.yaml:14:45: fluid-levelset: porosity "
+        "must lie in (0, 1], got -0.4");
+  T_ERR1(ctx, run_scene(ctx, "diameter",
         "      materials: [{region: water, porosity: 0.4, diameter: -0.03}]\n"),
-        BREACH_ERR_INPUT, "needs a positive diameter, got -0.03 m");
-  T_ERR(ctx, run_scene(ctx, "level",
+        BREACH_ERR_INPUT, "diameter.yaml:14:60: fluid-levelset: a porous "
+        "material (porosity 0.4) needs a positive diameter, got -0.03 m");
+  T_ERR1(ctx, run_scene(ctx, "diameter1",
+        "      materials: [{region: water, porosity: 1, diameter: -0.03}]\n"),
+        BREACH_ERR_INPUT, "diameter1.yaml:14:58: fluid-levelset: diameter "
+        "must not be negative, got -0.03 m");
+  T_ERR1(ctx, run_scene(ctx, "level",
         "      initial: {level: -1 m}\n"),
-        BREACH_ERR_INPUT, "initial water level -1 m is not above the lowest "
-        "point of the mesh");
-  T_ERR(ctx, run_scene(ctx, "box",
+        BREACH_ERR_INPUT, "level.yaml:14:24: fluid-levelset: initial water "
+        "level -1 m is not above the lowest point of the mesh");
+  T_ERR1(ctx, run_scene(ctx, "box",
         "      initial: {boxes: [{min: [2, 2], max: [3, 3]}]}\n"),
-        BREACH_ERR_INPUT, "initial water box 0 (centre 2.5, 2.5) holds no "
-        "node of the mesh");
-  T_ERR(ctx, run_scene(ctx, "velocity",
+        BREACH_ERR_INPUT, "box.yaml:14:25: fluid-levelset: initial water box "
+        "0, centre (2.5, 2.5), holds no node of the mesh");
+  T_ERR1(ctx, run_mesh(ctx, "box3d", MESH_3D,
+        "      initial: {boxes: [{min: [0, 0, 2], max: [1, 1, 3]}]}\n"),
+        BREACH_ERR_INPUT, "box3d.yaml:14:25: fluid-levelset: initial water "
+        "box 0, centre (0.5, 0.5, 2.5), holds no node of the mesh");
+  T_ERR1(ctx, run_scene(ctx, "velocity",
         "      boundaries: [{name: walls, type: velocity, value: [1]}]\n"),
         BREACH_ERR_INPUT, "a velocity needs 2 components, got 1");
-  int rc = run_scene(ctx, "nan",
+  /* the law's NaN is caught in the first step: the time, the law, its batch
+   * point and the node with its coordinates */
+  T_ERR1(ctx, run_scene(ctx, "nan",
         "      resistance: {law: test-faulty, fault: nan}\n"
-        "      materials: [{region: water, porosity: 0.4, diameter: 0.03}]\n");
-  T_CHECK(rc < 0);
-  const char *msg = breach_error_message(ctx);
-  T_CHECK_MSG(strstr(msg, "fluid-levelset") && strstr(msg, "NaN") &&
-              strstr(msg, "the point is node"),
-              "NaN from the law not reported: %s", msg);
-  printf("  expected error: %s\n", msg);
+        "      materials: [{region: water, porosity: 0.4, diameter: 0.03}]\n"),
+        BREACH_ERR_NONFINITE, "failed in the step from t = 0 s: fluid-levelset: "
+        "resistance 'test-faulty': drop is NaN at point");
   breach_ctx_destroy(&ctx);
   return t_done("unit/fluid-errors");
 }

@@ -1,0 +1,14 @@
+# initial water that lies outside the mesh: `breach run` stops with one line
+breach: 1
+mesh:
+  geometry:
+    dim: 2
+    size: 0.5
+    polygons:
+      - region: box
+        points: [[0, 0], [1, 0], [1, 1], [0, 1]]
+time: {end: 0.1, dt_max: 0.01}
+modules:
+  - plugin: fluid-levelset
+    params:
+      initial: {boxes: [{min: [2, 0], max: [3, 1]}]}
