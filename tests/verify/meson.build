@@ -9,6 +9,7 @@ verify_tests += {
   'fluid-channel' : files('fluid-channel.c'),
   'fluid-tank' : files('fluid-tank.c'),
   'fluid-dambreak' : files('fluid-dambreak.c'),
+  'fluid-dambreak3d' : files('fluid-dambreak3d.c'),
 }
 
 # water: fluid-levelset, porous dam

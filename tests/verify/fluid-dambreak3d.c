@@ -1,0 +1,163 @@
+/* Dam break on a dry bed in 3D (VALIDATION.md case 9, the issue's "3D dam
+ * break"): the column of fluid-dambreak.h, a wide and 2a high, extruded
+ * over a thin span in y between slip walls, on a coarse tetrahedral mesh,
+ * against Martin & Moyce (1952), tests/data/martin-moyce-1952-n2-2.csv.
+ * Gravity is along -z.  The flow is 2D, so the 3D run must give the 2D
+ * front: this checks the 3D operators, slip walls on three pairs of planes
+ * and the 3D level set together.
+ *
+ * Targets: water volume conserved within 0.5 % (the module's volume
+ * correction, here in 3D); the fitted front speed dZ/dT over
+ * 1.43 <= T <= 3.33 against the measured 1.319 and the RMS relative error
+ * of Z after the best shift in T below 2.5 %, as in 2D.  The 2D test
+ * reaches +3.5 % on the front speed at a/12 and guards 5 %
+ * (DB_SPEED_GUARD); this coarse 3D mesh (a/8) gives +3.2 % and is held to
+ * the same 5 %, not to the 2 % goal, which neither reaches. */
+#include "fluid-dambreak.h"
+
+/* element size a / DB3_RES: the coarsest mesh on which the column is
+ * 16 elements high; finer meshes take minutes in 3D */
+#define DB3_RES 8.0
+/* elements across the span: enough for interior nodes between the two
+ * slip walls, so that no node sees both walls */
+#define DB3_SPAN_ELEMS 3.0
+
+/* Front Z(T) from probe-floor.csv (t,point,x,y,z,water_level_set): the
+ * last zero crossing of phi along the floor at each sample time. */
+static void read_front3(const char *dir, struct front *fr)
+{
+  char path[4300], line[256];
+  snprintf(path, sizeof path, "%s/probe-floor.csv", dir);
+  FILE *fp = fopen(path, "r");
+  fr->n = 0;
+  if (!fp) {
+    t_fail(__FILE__, __LINE__, "cannot open %s", path);
+    return;
+  }
+  double tcur = -1, xprev = 0, pprev = 0, front = 0;
+  const double scale = sqrt(2 * DB_G / DB_A);
+  while (fgets(line, sizeof line, fp)) {
+    double t, x, y, z, phi;
+    int k;
+    if (sscanf(line, "%lf,%d,%lf,%lf,%lf,%lf", &t, &k, &x, &y, &z, &phi) != 6)
+      continue;
+    if (t != tcur) {
+      if (tcur >= 0 && fr->n < DB_MAX_SAMPLES) {
+        fr->T[fr->n] = tcur * scale;
+        fr->Z[fr->n++] = front / DB_A;
+      }
+      tcur = t;
+      front = 0;
+    } else if (pprev < 0 && phi >= 0) {
+      front = xprev + (x - xprev) * (-pprev) / (phi - pprev);
+    }
+    xprev = x;
+    pprev = phi;
+  }
+  if (tcur >= 0 && fr->n < DB_MAX_SAMPLES) {
+    fr->T[fr->n] = tcur * scale;
+    fr->Z[fr->n++] = front / DB_A;
+  }
+  fclose(fp);
+}
+
+int main(void)
+{
+  breach_ctx *ctx = t_ctx();
+  const double a = DB_A, h = a / DB3_RES, w = DB3_SPAN_ELEMS * h;
+  char text[4096];
+  snprintf(text, sizeof text,
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 3\n"
+    "    size: %.17g\n"
+    "    boxes:\n"
+    "      - {region: tank, min: [0, 0, 0], max: [%.17g, %.17g, %.17g]}\n"
+    "    boundaries:\n"
+    "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
+    "      - {name: walls, plane: {point: [0, 0, 0], normal: [1, 0, 0]}}\n"
+    "      - {name: walls, plane: {point: [%.17g, 0, 0], normal: [1, 0, 0]}}\n"
+    "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 1, 0]}}\n"
+    "      - {name: walls, plane: {point: [0, %.17g, 0], normal: [0, 1, 0]}}\n"
+    "time: {end: 0.19, dt_max: 0.002}\n"
+    "modules:\n"
+    "  - plugin: fluid-levelset\n"
+    "    params:\n"
+    "      initial: {boxes: [{min: [-1, -1, -1], max: [%.17g, 1, %.17g]}]}\n"
+    "      boundaries:\n"
+    "        - {name: walls, type: slip}\n"
+    "output:\n"
+    "  every: 0.19\n"
+    "  fields: [water_level_set]\n"
+    "  probes:\n"
+    "    - name: floor\n"
+    "      line: {from: [0, %.17g, 0], to: [%.17g, %.17g, 0], n: %d}\n"
+    "      fields: [water_level_set]\n"
+    "      every: 0.002\n",
+    h, 6 * a, w, 2.5 * a, 6 * a, w, a, 2 * a, w / 2, 6 * a, w / 2,
+    DB_PROBE_POINTS);
+  double wall = 0;
+  breach_run *run = t_run_scene(ctx, "dambreak3d", text, &wall);
+  if (!run) {
+    breach_ctx_destroy(&ctx);
+    return t_done("verify/fluid-dambreak3d");
+  }
+  struct front fr;
+  read_front3(run->output_dir, &fr);
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int np = 0;
+  for (int k = 0; k < fr.n; k++) {
+    if (fr.T[k] < 1.43 || fr.T[k] > 3.33) continue;
+    sx += fr.T[k];
+    sy += fr.Z[k];
+    sxx += fr.T[k] * fr.T[k];
+    sxy += fr.T[k] * fr.Z[k];
+    np++;
+  }
+  const double speed = np > 2 ? (np * sxy - sx * sy) / (np * sxx - sx * sx) : NAN;
+  /* RMS relative error against the measurements after the best shift */
+  FILE *fp = fopen(t_data("martin-moyce-1952-n2-2.csv"), "r");
+  double mT[64], mZ[64];
+  int nm = 0;
+  char line[256];
+  while (fp && fgets(line, sizeof line, fp) && nm < 64)
+    if (sscanf(line, "%lf,%lf", &mT[nm], &mZ[nm]) == 2) nm++;
+  if (fp) fclose(fp);
+  double rms = INFINITY, shift = 0;
+  for (double s = -1.0; s <= 1.0; s += 0.005) {
+    double sum = 0;
+    int cnt = 0;
+    for (int k = 0; k < nm; k++) {
+      if (mT[k] < 1.43 || mT[k] > 3.33) continue;
+      double z = front_at(&fr, mT[k] + s);
+      if (isnan(z)) continue;
+      sum += (z - mZ[k]) * (z - mZ[k]) / (mZ[k] * mZ[k]);
+      cnt++;
+    }
+    if (cnt >= 5 && sqrt(sum / cnt) < rms) {
+      rms = sqrt(sum / cnt);
+      shift = s;
+    }
+  }
+  double v0, v1;
+  read_volume(run->output_dir, &v0, &v1);
+  const double dv = fabs(v1 - v0) / v0, err = (speed - DB_SPEED) / DB_SPEED;
+  printf("  3D dam break, h = a/%g, span %g elements: %ld nodes, %ld "
+         "tetrahedra, %ld steps, %.2f s wall\n", DB3_RES, DB3_SPAN_ELEMS,
+         (long)run->mesh->n_nodes, (long)run->mesh->n_elems,
+         run->clock.steps, wall);
+  printf("  front speed dZ/dT = %.4f (measured %.3f, error %+.2f %%; 2D at "
+         "a/12: +3.5 %%), shifted RMS error %.2f %% (shift %.3f in T), "
+         "volume change %.3f %%\n", speed, DB_SPEED, 100 * err, 100 * rms,
+         shift, 100 * dv);
+  T_CHECK(np > 10 && nm > 10);
+  if (fabs(err) >= DB_SPEED_TOL)
+    printf("  front speed misses the %.0f %% goal\n", 100 * DB_SPEED_TOL);
+  T_CHECK(fabs(err) < DB_SPEED_GUARD);
+  T_CHECK(rms < DB_RMS_TOL);
+  T_CHECK(dv < DB_VOLUME_TOL);
+  breach_run_destroy(&run);
+  breach_ctx_destroy(&ctx);
+  return t_done("verify/fluid-dambreak3d");
+}
