@@ -3,6 +3,7 @@
  * observed order, front speed, time per edge per RK stage and the share of
  * the pressure solve.  Run with `build/breach bench fluid`. */
 #include "../verify/fluid-dambreak.h"
+#include "fluid-cavity-bench.h"
 
 #define BENCH_LEVELS 3
 
@@ -32,5 +33,6 @@ int main(void)
            order, r[k].speed, per, 100 * r[k].t_pres / r[k].wall);
   }
   printf("(|dZ|/Z against the finest mesh; the measured front speed is 1.319)\n");
+  bench_cavity();
   return t_done("bench/fluid");
 }
