@@ -157,4 +157,26 @@ static inline void cavity_run(breach_ctx *ctx, int re, double h, double end,
   breach_run_destroy(&run);
 }
 
+/* [1/s] largest change of the centreline velocities per unit time at the
+ * end: the flow decays to its steady state over a few time units, so the
+ * change still to come stays well below the targets */
+#define CAVITY_STEADY 1e-3
+
+/* Run one case of the verification tests and assert both centreline
+ * errors below tol and the steady state; returns the larger error. */
+static inline double cavity_check(breach_ctx *ctx, int re, double h,
+                                  double end, double tol)
+{
+  struct cavity_result r;
+  cavity_run(ctx, re, h, end, &r);
+  printf("  Re %d, h = 1/%.0f, t = %g: %ld nodes, %ld steps, %.1f s wall: "
+         "max |u - Ghia| = %.4f, max |v - Ghia| = %.4f (bound %.2f), "
+         "drift %.1e 1/s\n", re, 1 / h, end, r.nodes, r.steps, r.wall, r.eu,
+         r.ev, tol, r.drift);
+  T_CHECK(r.ok);
+  T_CHECK(r.eu < tol && r.ev < tol);
+  T_CHECK(r.drift < CAVITY_STEADY);
+  return fmax(r.eu, r.ev);
+}
+
 #endif

@@ -6,6 +6,7 @@ verify_tests = {}
 # water: fluid-levelset
 verify_tests += {
   'fluid-cavity' : files('fluid-cavity.c'),
+  'fluid-cavity-re1000' : files('fluid-cavity-re1000.c'),
   'fluid-channel' : files('fluid-channel.c'),
   'fluid-tank' : files('fluid-tank.c'),
   'fluid-dambreak' : files('fluid-dambreak.c'),
