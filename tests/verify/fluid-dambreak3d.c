@@ -9,15 +9,19 @@
  * Targets: water volume conserved within 0.5 % (the module's volume
  * correction, here in 3D); the fitted front speed dZ/dT over
  * 1.43 <= T <= 3.33 against the measured 1.319 and the RMS relative error
- * of Z after the best shift in T below 2.5 %, as in 2D.  The 2D test
- * reaches +3.5 % on the front speed at a/12 and guards 5 %
- * (DB_SPEED_GUARD); this coarse 3D mesh (a/8) gives +3.2 % and is held to
- * the same 5 %, not to the 2 % goal, which neither reaches. */
+ * of Z after the best shift in T below 2.5 %, as in 2D.  The 2D run with
+ * the same slip floor reaches +3.5 % on the front speed at a/12; this
+ * coarse 3D mesh (a/8) gives +3.2 % and is held to DB3_SPEED_GUARD, not to
+ * the 2 % goal, which the slip floor misses in 2D as well. */
 #include "fluid-dambreak.h"
 
 /* element size a / DB3_RES: the coarsest mesh on which the column is
  * 16 elements high; finer meshes take minutes in 3D */
 #define DB3_RES 8.0
+/* [1] guard on the relative front-speed error: the +3.2 % measured at a/8
+ * with room for the spread between meshes (2D slip floor: +2.0 % at a/8,
+ * +3.5 % at a/12, +3.4 % at a/18) */
+#define DB3_SPEED_GUARD 0.05
 /* elements across the span: enough for interior nodes between the two
  * slip walls, so that no node sees both walls */
 #define DB3_SPAN_ELEMS 3.0
@@ -147,14 +151,14 @@ int main(void)
          "tetrahedra, %ld steps, %.2f s wall\n", DB3_RES, DB3_SPAN_ELEMS,
          (long)run->mesh->n_nodes, (long)run->mesh->n_elems,
          run->clock.steps, wall);
-  printf("  front speed dZ/dT = %.4f (measured %.3f, error %+.2f %%; 2D at "
-         "a/12: +3.5 %%), shifted RMS error %.2f %% (shift %.3f in T), "
+  printf("  front speed dZ/dT = %.4f (measured %.3f, error %+.2f %%; 2D slip "
+         "floor at a/12: +3.5 %%), shifted RMS error %.2f %% (shift %.3f in T), "
          "volume change %.3f %%\n", speed, DB_SPEED, 100 * err, 100 * rms,
          shift, 100 * dv);
   T_CHECK(np > 10 && nm > 10);
   if (fabs(err) >= DB_SPEED_TOL)
     printf("  front speed misses the %.0f %% goal\n", 100 * DB_SPEED_TOL);
-  T_CHECK(fabs(err) < DB_SPEED_GUARD);
+  T_CHECK(fabs(err) < DB3_SPEED_GUARD);
   T_CHECK(rms < DB_RMS_TOL);
   T_CHECK(dv < DB_VOLUME_TOL);
   breach_run_destroy(&run);
