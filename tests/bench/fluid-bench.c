@@ -7,6 +7,7 @@
  * main runs them one after the other. */
 #include "../verify/fluid-dambreak.h"
 #include "fluid-dupuit-bench.h"
+#include "fluid-cavity-bench.h"
 
 #define BENCH_LEVELS 3
 
@@ -119,13 +120,15 @@ int main(int argc, char **argv)
   const char *part = argc > 1 ? argv[1] : "all";
   const bool all = strcmp(part, "all") == 0;
   if (!all && strcmp(part, "phases") != 0 && strcmp(part, "tables") != 0 &&
-      strcmp(part, "dupuit") != 0) {
-    fprintf(stderr, "bench-fluid: unknown part '%s' (phases, tables, dupuit)\n",
+      strcmp(part, "dupuit") != 0 &&
+      strcmp(part, "cavity") != 0) {
+    fprintf(stderr, "bench-fluid: unknown part '%s' (phases, tables, dupuit, cavity)\n",
             part);
     return 2;
   }
   if (all || strcmp(part, "phases") == 0) bench_phases();
   if (all || strcmp(part, "tables") == 0) bench_dambreak();
   if (all || strcmp(part, "dupuit") == 0) bench_dupuit();
+  if (all || strcmp(part, "cavity") == 0) bench_cavity();
   return t_done("bench/fluid");
 }

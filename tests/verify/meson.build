@@ -6,10 +6,12 @@ verify_tests = {}
 # water: fluid-levelset
 verify_tests += {
   'fluid-cavity' : files('fluid-cavity.c'),
+  'fluid-cavity-re1000' : files('fluid-cavity-re1000.c'),
   'fluid-channel' : files('fluid-channel.c'),
   'fluid-tank' : files('fluid-tank.c'),
   'fluid-dambreak' : files('fluid-dambreak.c'),
   'fluid-threads' : files('fluid-threads.c'),
+  'fluid-dambreak3d' : files('fluid-dambreak3d.c'),
 }
 
 # water: fluid-levelset, porous dam
