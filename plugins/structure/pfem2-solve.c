@@ -382,6 +382,11 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->fixed_step_value = calloc(nd, sizeof *s->fixed_step_value);
   s->elem_active = calloc((size_t)m->n_elems, 1);
   s->node_active = calloc((size_t)m->n_nodes, 1);
+  const size_t me = (size_t)s->nv * (size_t)B;
+  s->elem_K = malloc((size_t)PFEM2_ASSEMBLY_CHUNK * me * me * sizeof *s->elem_K);
+  s->elem_f = malloc((size_t)PFEM2_ASSEMBLY_CHUNK * me * sizeof *s->elem_f);
+  BREACH_CHECK(s->elem_K && s->elem_f, s->ctx, BREACH_ERR_NOMEM,
+               "%s: out of memory", s->env->name);
   BREACH_CHECK(s->fixed_step && s->fixed_step_value && s->elem_active &&
                s->node_active && s->elem_penr && s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
                s->slip_nn && s->diag_pos && s->elem_mu && s->law_elems &&
@@ -438,6 +443,8 @@ void pfem2_solve_destroy(struct pfem2 *s)
   free(s->fixed_step_value);
   free(s->elem_active);
   free(s->node_active);
+  free(s->elem_K);
+  free(s->elem_f);
 }
 
 /* ---- nonlinear step ---- */
@@ -668,24 +675,37 @@ static void mark_active(struct pfem2 *s, const double *phase)
   }
 }
 
+/* Assemble the system of the current iterate and solve it: the element
+ * systems are computed in parallel into per-element buffers and scattered
+ * in element order, so the matrix does not depend on the thread count. */
 static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
                               const double *fext)
 {
   const struct breach_mesh *m = s->mesh;
-  const int dim = s->dim, nv = s->nv, B = dim + 1;
+  const int dim = s->dim, nv = s->nv, B = dim + 1, M = nv * B;
+  const size_t MM = (size_t)(M * M);
   const double *pi = breach_field_data(s->f_residual, 0);
-  double Ke[(PFEM2_MAX_NV * 4) * (PFEM2_MAX_NV * 4)], fe[PFEM2_MAX_NV * 4];
-  struct enrichment enr;
   breach_timer_start(s->t_assemble);
   breach_csr_zero(s->A);
   memset(s->rhs, 0, (size_t)m->n_nodes * (size_t)B * sizeof *s->rhs);
-  for (breach_idx e = 0; e < m->n_elems; e++) {
-    if (!s->elem_active[e]) continue;
-    element_system(s, e, dt, phase, pi, fext, Ke, fe, &enr);
-    breach_csr_scatter(s->A, s->map, e, Ke);
-    const breach_idx *c = elem_nodes(m, e);
-    for (int a = 0; a < nv; a++)
-      for (int k = 0; k < B; k++) s->rhs[(size_t)c[a] * (size_t)B + (size_t)k] += fe[a * B + k];
+  for (breach_idx e0 = 0; e0 < m->n_elems; e0 += PFEM2_ASSEMBLY_CHUNK) {
+    const breach_idx e1 = e0 + PFEM2_ASSEMBLY_CHUNK < m->n_elems
+                              ? e0 + PFEM2_ASSEMBLY_CHUNK : m->n_elems;
+#pragma omp parallel for schedule(static)
+    for (breach_idx e = e0; e < e1; e++) {
+      struct enrichment enr;
+      if (s->elem_active[e])
+        element_system(s, e, dt, phase, pi, fext, s->elem_K + (size_t)(e - e0) * MM,
+                       s->elem_f + (size_t)(e - e0) * (size_t)M, &enr);
+    }
+    for (breach_idx e = e0; e < e1; e++) {
+      if (!s->elem_active[e]) continue;
+      breach_csr_scatter(s->A, s->map, e, s->elem_K + (size_t)(e - e0) * MM);
+      const breach_idx *c = elem_nodes(m, e);
+      const double *fe = s->elem_f + (size_t)(e - e0) * (size_t)M;
+      for (int a = 0; a < nv; a++)
+        for (int k = 0; k < B; k++) s->rhs[(size_t)c[a] * (size_t)B + (size_t)k] += fe[a * B + k];
+    }
   }
   for (breach_idx n = 0; n < m->n_nodes; n++) {
     const double *nn = s->slip_nn + (size_t)n * (size_t)(dim * dim);

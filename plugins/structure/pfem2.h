@@ -119,6 +119,10 @@ struct pfem2 {
   double *law_rate, *law_pressure, *law_mu;
   double *node_weight;      /* n_nodes: lumped volume */
   double *elem_penr;        /* n_elems: condensed pressure enrichment [Pa] */
+  double *elem_K, *elem_f;  /* PFEM2_ASSEMBLY_CHUNK * m * m and * m
+                               (m = nv (dim + 1)): element systems of one
+                               chunk, computed in parallel and scattered in
+                               element order */
 
   /* counters and diagnostics */
   int iterations;           /* of the last step */
@@ -131,6 +135,11 @@ struct pfem2 {
   breach_series *series;
   breach_timer *t_convect, *t_project, *t_assemble, *t_solve, *t_update;
 };
+
+/* [1] elements whose systems are computed in parallel before they are
+ * scattered in element order: bounds the buffers (2 MB in 2D, 8 MB in 3D)
+ * while leaving each thread hundreds of elements. */
+#define PFEM2_ASSEMBLY_CHUNK 4096
 
 /* ---- pfem2-particles.c ---- */
 

@@ -27,6 +27,16 @@ verify_tests += {
   'pfem2-settlement' : files('pfem2-settlement.c'),
 }
 
+# structure: pfem2, results independent of the thread count
+test('verify/pfem2-threads',
+  executable('verify-pfem2-threads', 'pfem2-threads.c',
+    dependencies : [test_common_dep, omp_dep],
+    export_dynamic : true),
+  suite : 'verify',
+  env : test_env,
+  depends : breach_plugin_targets,
+  timeout : 300)
+
 foreach name, src : verify_tests
   test('verify/' + name,
     executable('verify-' + name, src,
