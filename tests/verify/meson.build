@@ -25,6 +25,7 @@ verify_tests += {
 verify_tests += {
   'pfem2-tank' : files('pfem2-tank.c'),
   'pfem2-settlement' : files('pfem2-settlement.c'),
+  'pfem2-failure' : files('pfem2-failure.c'),
 }
 
 # structure: pfem2, results independent of the thread count
