@@ -63,6 +63,28 @@ int main(void)
            "0.01, friction_deg: 95}\n", good_params);
   T_ERR(ctx, try_scene(ctx, "friction", p, false), BREACH_ERR_INPUT,
         "friction_deg");
+  /* the friction angle's range is [0, 90): both ends and beyond */
+  const double bad_phi[] = {90.0, -5.0};
+  for (int k = 0; k < 2; k++) {
+    snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
+             "0.01, friction_deg: %g}\n", good_params, bad_phi[k]);
+    T_ERR(ctx, try_scene(ctx, k ? "friction-neg" : "friction-90", p, false),
+          BREACH_ERR_INPUT, "friction_deg");
+  }
+  snprintf(p, sizeof p, "%s      rockfill_viscosity: -0.01\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "rock-viscosity", p, false), BREACH_ERR_INPUT,
+        "rockfill_viscosity");
+  snprintf(p, sizeof p, "%s      air_density: -1\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "air-density", p, false), BREACH_ERR_INPUT,
+        "air_density");
+  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
+           "-0.01, friction_deg: 30}\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "law-viscosity", p, false), BREACH_ERR_INPUT,
+        "viscosity");
+  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
+           "0.01, friction_deg: 30, regularisation: -100}\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "regularisation-neg", p, false), BREACH_ERR_INPUT,
+        "regularisation");
   snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
            "0.01, friction_deg: 30, regularisation: 0}\n", good_params);
   T_ERR(ctx, try_scene(ctx, "regularisation", p, false), BREACH_ERR_INPUT,
