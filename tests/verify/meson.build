@@ -26,6 +26,7 @@ verify_tests += {
   'pfem2-tank' : files('pfem2-tank.c'),
   'pfem2-settlement' : files('pfem2-settlement.c'),
   'pfem2-failure' : files('pfem2-failure.c'),
+  'pfem2-bingham' : files('pfem2-bingham.c'),
 }
 
 # structure: pfem2, results independent of the thread count
