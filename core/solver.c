@@ -1,4 +1,7 @@
-/* Direct sparse solvers over SuiteSparse: CHOLMOD, KLU, UMFPACK.
+/* Direct sparse solvers over SuiteSparse: CHOLMOD, KLU, UMFPACK; LDL is
+ * CHOLMOD's simplicial LDL^T, which exists without pivoting for any
+ * symmetric quasi-definite matrix in any symmetric order (Vanderbei 1995),
+ * so the fill-reducing order of the analysis stays valid for every value.
  *
  * The symbolic analysis is done once on the pattern; factor only refreshes
  * the numeric factorisation.  No matrix is copied: a CSR matrix is the CSC
@@ -62,6 +65,7 @@ static const char *kind_name(enum breach_solver_kind kind)
   case BREACH_SOLVER_CHOLMOD: return "CHOLMOD";
   case BREACH_SOLVER_KLU: return "KLU";
   case BREACH_SOLVER_UMFPACK: return "UMFPACK";
+  case BREACH_SOLVER_LDL: return "LDL";
   }
   return "unknown";
 }
@@ -102,6 +106,12 @@ static int create_cholmod(breach_solver *s, const struct breach_csr *A)
   /* LL' also in the simplicial case: LDL' would factor an indefinite matrix
    * without complaint, and SPD is the contract of this solver */
   s->cm.final_ll = 1;
+  if (s->kind == BREACH_SOLVER_LDL) {
+    /* the quasi-definite kind: LDL^T, simplicial (the supernodal method is
+     * LL^T only) */
+    s->cm.final_ll = 0;
+    s->cm.supernodal = CHOLMOD_SIMPLICIAL;
+  }
   cholmod_view(s, A);
   s->cm_L = cholmod_analyze(&s->cm_A, &s->cm);
   if (!s->cm_L) return cholmod_fail(s, "symbolic analysis");
@@ -144,7 +154,7 @@ int breach_solver_create(breach_ctx *ctx, enum breach_solver_kind kind,
 {
   *solver = NULL;
   BREACH_CHECK(kind == BREACH_SOLVER_CHOLMOD || kind == BREACH_SOLVER_KLU ||
-                   kind == BREACH_SOLVER_UMFPACK,
+                   kind == BREACH_SOLVER_UMFPACK || kind == BREACH_SOLVER_LDL,
                ctx, BREACH_ERR_ARG, "solver: unknown kind %d", (int)kind);
   BREACH_CHECK(A && A->n_rows == A->n_cols && A->n_rows > 0, ctx,
                BREACH_ERR_ARG, "%s: matrix must be square and non-empty "
@@ -157,7 +167,8 @@ int breach_solver_create(breach_ctx *ctx, enum breach_solver_kind kind,
   s->n = A->n_rows;
   s->nnz = A->row_ptr[A->n_rows];
   double t0 = breach_wtime();
-  int rc = kind == BREACH_SOLVER_CHOLMOD ? create_cholmod(s, A)
+  int rc = kind == BREACH_SOLVER_CHOLMOD || kind == BREACH_SOLVER_LDL
+               ? create_cholmod(s, A)
            : kind == BREACH_SOLVER_KLU   ? create_klu(s, A)
                                          : create_umfpack(s, A);
   if (rc != BREACH_OK) {
@@ -179,6 +190,10 @@ static int factor_cholmod(breach_solver *s, const struct breach_csr *A)
     const int *perm = s->cm_L->Perm;
     size_t k = s->cm_L->minor;
     int column = perm && k < s->cm_L->n ? perm[k] : (int)k;
+    if (s->kind == BREACH_SOLVER_LDL)
+      return BREACH_ERROR(s->ctx, BREACH_ERR_SOLVER, "LDL: zero pivot at "
+                          "column %d (status %d): the matrix is singular or "
+                          "not quasi-definite", column, s->cm.status);
     return BREACH_ERROR(s->ctx, BREACH_ERR_SOLVER, "CHOLMOD: matrix not "
                         "positive definite at column %d (status %d)", column,
                         s->cm.status);
@@ -248,7 +263,8 @@ int breach_solver_factor(breach_solver *s, const struct breach_csr *A)
                (int)s->n, (int)s->nnz);
   double t0 = breach_wtime();
   s->factored = false;
-  int rc = s->kind == BREACH_SOLVER_CHOLMOD ? factor_cholmod(s, A)
+  int rc = s->kind == BREACH_SOLVER_CHOLMOD || s->kind == BREACH_SOLVER_LDL
+               ? factor_cholmod(s, A)
            : s->kind == BREACH_SOLVER_KLU   ? factor_klu(s, A)
                                             : factor_umfpack(s, A);
   s->stats.numeric++;
@@ -299,7 +315,8 @@ int breach_solver_solve(breach_solver *s, const double *b, double *x)
   BREACH_CHECK(s->factored, s->ctx, BREACH_ERR_ARG, "%s: solve without a "
                "successful factorisation", kind_name(s->kind));
   double t0 = breach_wtime();
-  int rc = s->kind == BREACH_SOLVER_CHOLMOD ? solve_cholmod(s, b, x)
+  int rc = s->kind == BREACH_SOLVER_CHOLMOD || s->kind == BREACH_SOLVER_LDL
+               ? solve_cholmod(s, b, x)
            : s->kind == BREACH_SOLVER_KLU   ? solve_klu(s, b, x)
                                             : solve_umfpack(s, b, x);
   s->stats.solves++;

@@ -553,6 +553,9 @@ enum breach_solver_kind {
   BREACH_SOLVER_CHOLMOD = 1, /* symmetric positive definite */
   BREACH_SOLVER_KLU = 2,     /* general square */
   BREACH_SOLVER_UMFPACK = 3, /* general square */
+  BREACH_SOLVER_LDL = 4,     /* symmetric quasi-definite ([H B; B^T -C], H
+                                and C positive definite, e.g. a stabilised
+                                saddle point): LDL^T without pivoting */
 };
 
 /* Symbolic analysis of A's pattern, done once; the pattern must not change

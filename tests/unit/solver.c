@@ -1,5 +1,5 @@
 /* Direct solvers: 2D Poisson on a structured grid against a known solution
- * with CHOLMOD, KLU and UMFPACK; one symbolic analysis over many numeric
+ * with CHOLMOD, KLU, UMFPACK and LDL; one symbolic analysis over many numeric
  * factorisations; singular and indefinite matrices give clear errors. */
 #include "ctx.h"
 #include "test.h"
@@ -110,8 +110,9 @@ static void test_kind(breach_ctx *ctx, enum breach_solver_kind kind,
       for (breach_idx k = A->row_ptr[r]; k < A->row_ptr[r + 1]; k++)
         if (r == bad || A->col[k] == bad) A->val[k] = 0.0;
     T_ERR(ctx, breach_solver_factor(s, A), BREACH_ERR_SOLVER,
-          kind == BREACH_SOLVER_KLU ? "KLU: singular matrix at column 17"
-                                    : "UMFPACK: singular matrix (status 1)");
+          kind == BREACH_SOLVER_KLU   ? "KLU: singular matrix at column 17"
+          : kind == BREACH_SOLVER_LDL ? "LDL: zero pivot at column 17"
+                                      : "UMFPACK: singular matrix (status 1)");
   }
   T_ERR(ctx, breach_solver_solve(s, A->val, A->val), BREACH_ERR_ARG,
         "without a successful factorisation");
@@ -151,6 +152,34 @@ static void test_klu_repivot(breach_ctx *ctx)
   breach_csr_destroy(&A);
 }
 
+/* LDL: a symmetric quasi-definite matrix [H B; B^T -C] (H, C positive
+ * definite) factorises without pivoting; a zero row and column is a zero
+ * pivot, named by column. */
+static void test_ldl(breach_ctx *ctx)
+{
+  static const breach_idx ptr[] = {0, 4, 8, 12, 16};
+  static const breach_idx adj[] = {0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3};
+  const double M[16] = {4, 1, 1, 2, 1, 3, 0, 1, 1, 0, -2, -0.5, 2, 1, -0.5, -1};
+  struct breach_csr *A = NULL;
+  T_OK(ctx, breach_csr_create_from_graph(ctx, 4, ptr, adj, 1, &A));
+  memcpy(A->val, M, sizeof M);
+  breach_solver *s = NULL;
+  T_OK(ctx, breach_solver_create(ctx, BREACH_SOLVER_LDL, A, &s));
+  T_OK(ctx, breach_solver_factor(s, A));
+  const double xe[4] = {0.3, -0.7, 1.1, 0.25};
+  double b[4], x[4];
+  breach_csr_matvec(A, xe, b);
+  T_OK(ctx, breach_solver_solve(s, b, x));
+  double err = 0;
+  for (int k = 0; k < 4; k++) err = fmax(err, fabs(x[k] - xe[k]));
+  printf("  LDL, quasi-definite 4 x 4: largest error %.2e\n", err);
+  T_CHECK(err < 1e-14);
+  for (int k = 0; k < 4; k++) A->val[4 * 2 + k] = A->val[4 * k + 2] = 0.0;
+  T_ERR(ctx, breach_solver_factor(s, A), BREACH_ERR_SOLVER, "LDL: zero pivot at column 2");
+  breach_solver_destroy(&s);
+  breach_csr_destroy(&A);
+}
+
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
@@ -158,6 +187,8 @@ int main(void)
   test_kind(ctx, BREACH_SOLVER_KLU, "KLU", 0.3);
   test_kind(ctx, BREACH_SOLVER_UMFPACK, "UMFPACK", 0.3);
   test_klu_repivot(ctx);
+  test_ldl(ctx);
+  test_kind(ctx, BREACH_SOLVER_LDL, "LDL", 0.0);
 
   breach_solver *s = NULL;
   T_ERR(ctx, breach_solver_create(ctx, (enum breach_solver_kind)9, NULL, &s),
