@@ -29,7 +29,19 @@ verify_tests += {
 verify_tests += {
   'pfem2-tank' : files('pfem2-tank.c'),
   'pfem2-settlement' : files('pfem2-settlement.c'),
+  'pfem2-failure' : files('pfem2-failure.c'),
+  'pfem2-bingham' : files('pfem2-bingham.c'),
 }
+
+# structure: pfem2, results independent of the thread count
+test('verify/pfem2-threads',
+  executable('verify-pfem2-threads', 'pfem2-threads.c',
+    dependencies : [test_common_dep, omp_dep],
+    export_dynamic : true),
+  suite : 'verify',
+  env : test_env,
+  depends : breach_plugin_targets,
+  timeout : 300)
 
 foreach name, src : verify_tests
   test('verify/' + name,
