@@ -445,28 +445,48 @@ static void correct(struct fluid *f, const double *ustar, double dt, double *u)
   fluid_bc_apply(f, u);
 }
 
-/* Free-surface pressure on the dry nodes: on the first dry layer the
- * value that puts p = 0 on the interface, (grad p . grad phi / |grad phi|)
- * phi, from the extrapolated gradient; 0 further out. */
+/* Free-surface pressure on the dry nodes: 0, except on the first dry
+ * layer, where a node takes the value that puts p = 0 on the interface
+ * from the extrapolated gradient, s (grad p . nu), with s the distance
+ * to the zero plane of phi in the node's cut elements and nu that
+ * plane's normal (the nearest one).  phi itself is a distance only right
+ * after re-distancing: a reservoir face sets phi = y - z at its nodes,
+ * and next to them the dry nodes keep phi of the old surface, many
+ * elements away.  With phi in place of s the ghost would grow by about
+ * phi / h per step through the wet nodes' gradient (unstable once phi
+ * exceeds the element size); with s <= h it stays the linear
+ * continuation to p = 0 at the interface. */
 static void surface_pressure(struct fluid *f, const double *phi)
 {
   const struct breach_mesh *m = f->mesh;
-  const int d = f->dim;
+  const int d = f->dim, nv = d + 1;
 #pragma omp parallel for schedule(static)
   for (breach_idx i = 0; i < f->n; i++) {
     f->ptarget[i] = 0;
     if (f->layer[i] != 1) continue;
-    double gphi[FLUID_MAX_DIM] = {0}, len = 0, gn = 0;
-    for (breach_idx k = m->n2n_ptr[i]; k < m->n2n_ptr[i + 1]; k++) {
-      const double *g = f->e.gij + (size_t)k * (size_t)d;
-      for (int a = 0; a < d; a++) gphi[a] += g[a] * (phi[m->n2n[k]] - phi[i]);
+    double best = INFINITY, gn = 0;
+    for (breach_idx e = m->n2e_ptr[i]; e < m->n2e_ptr[i + 1]; e++) {
+      const breach_idx el = m->n2e[e];
+      const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
+      bool wet = false;
+      for (int k = 0; k < nv; k++) wet = wet || phi[v[k]] < 0;
+      if (!wet) continue;
+      double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM], g[FLUID_MAX_DIM] = {0};
+      fluid_element_gradients(m, el, grad);
+      for (int k = 0; k < nv; k++)
+        for (int a = 0; a < d; a++)
+          g[a] += phi[v[k]] * grad[(size_t)k * (size_t)d + (size_t)a];
+      double len = 0, gp = 0;
+      for (int a = 0; a < d; a++) {
+        len += g[a] * g[a];
+        gp += f->pip[(size_t)i * (size_t)d + (size_t)a] * g[a];
+      }
+      len = sqrt(len);
+      if (!(len > 0) || phi[i] / len >= best) continue;
+      best = phi[i] / len;
+      gn = gp / len;
     }
-    for (int a = 0; a < d; a++) len += gphi[a] * gphi[a];
-    len = sqrt(len);
-    if (len <= 0) continue;
-    for (int a = 0; a < d; a++)
-      gn += f->pip[(size_t)i * (size_t)d + (size_t)a] * gphi[a] / len;
-    f->ptarget[i] = gn * phi[i];
+    if (isfinite(best)) f->ptarget[i] = gn * best;
   }
 }
 
