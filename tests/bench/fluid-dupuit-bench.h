@@ -24,7 +24,7 @@ static void bench_dupuit(void)
   for (int k = 0; k < DUPUIT_BENCH_LEVELS; k++) {
     breach_ctx *ctx = t_ctx();
     char text[4096], name[64];
-    dupuit_scene(sizes[k], text, sizeof text);
+    dupuit_scene(sizes[k], DUP_END, text, sizeof text);
     snprintf(name, sizeof name, "dupuit-%g", sizes[k]);
     double wall = 0;
     breach_run *run = t_run_scene(ctx, name, text, &wall);

@@ -6,7 +6,7 @@ int main(void)
 {
   breach_ctx *ctx = t_ctx();
   char text[4096];
-  dupuit_scene(DUP_SIZE, text, sizeof text);
+  dupuit_scene(DUP_SIZE, DUP_END, text, sizeof text);
   breach_run *run = fluid_run(ctx, "dupuit", text);
   if (run) {
     const double dh = DUP_H1 * DUP_H1 - DUP_H2 * DUP_H2;

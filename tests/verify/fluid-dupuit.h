@@ -74,8 +74,10 @@ static inline double surface(breach_run *run, double x)
 }
 
 
-/* The case's scene for mesh size `size` [m] into text (len bytes). */
-static inline void dupuit_scene(double size, char *text, size_t len)
+/* The case's scene for mesh size `size` [m] up to time `end` [s] into
+ * text (len bytes). */
+static inline void dupuit_scene(double size, double end, char *text,
+                                size_t len)
 {
   const double kappa = DUP_K * DUP_MU / (DUP_RHO * DUP_G);
   snprintf(text, len,
@@ -111,8 +113,8 @@ static inline void dupuit_scene(double size, char *text, size_t len)
     "  fields: [water_level_set]\n"
     "  every: %g\n",
     size, DUP_L, DUP_L, DUP_TOP, DUP_TOP, DUP_TOP, DUP_L, DUP_L, DUP_TOP,
-    DUP_L, DUP_END, DUP_RHO, DUP_MU, DUP_G, kappa, DUP_N, DUP_L + 1,
-    0.5 * (DUP_H1 + DUP_H2), DUP_H1, DUP_H2, DUP_END);
+    DUP_L, end, DUP_RHO, DUP_MU, DUP_G, kappa, DUP_N, DUP_L + 1,
+    0.5 * (DUP_H1 + DUP_H2), DUP_H1, DUP_H2, end);
 }
 
 /* Discharge per metre by Dupuit's formula [m^2/s]. */

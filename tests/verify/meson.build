@@ -16,6 +16,7 @@ verify_tests += {
 verify_tests += {
   'fluid-dupuit' : files('fluid-dupuit.c'),
   'fluid-ledger' : files('fluid-ledger.c'),
+  'fluid-dupuit-start' : files('fluid-dupuit-start.c'),
 }
 
 # structure: constitutive laws
