@@ -1,6 +1,7 @@
 /* Dam break on a dry bed in 3D (VALIDATION.md case 9, the issue's "3D dam
  * break"): the column of fluid-dambreak.h, a wide and 2a high, extruded
- * over a thin span in y between slip walls, on a coarse tetrahedral mesh,
+ * over a thin span in y between slip walls, over the same wall-law floor
+ * as in 2D, on a coarse tetrahedral mesh,
  * against Martin & Moyce (1952), tests/data/martin-moyce-1952-n2-2.csv.
  * Gravity is along -z.  The flow is 2D, so the 3D run must give the 2D
  * front: this checks the 3D operators, slip walls on three pairs of planes
@@ -9,19 +10,14 @@
  * Targets: water volume conserved within 0.5 % (the module's volume
  * correction, here in 3D); the fitted front speed dZ/dT over
  * 1.43 <= T <= 3.33 against the measured 1.319 and the RMS relative error
- * of Z after the best shift in T below 2.5 %, as in 2D.  The 2D run with
- * the same slip floor reaches +3.5 % on the front speed at a/12; this
- * coarse 3D mesh (a/8) gives +3.2 % and is held to DB3_SPEED_GUARD, not to
- * the 2 % goal, which the slip floor misses in 2D as well. */
+ * of Z after the best shift in T below 2.5 %, as in 2D.  The 2D run
+ * reaches -1.2 % on the front speed at a/12; this coarse 3D mesh (a/8)
+ * gives -0.4 % (with a slip floor it was +3.2 %, as 2D's +3.5 %). */
 #include "fluid-dambreak.h"
 
 /* element size a / DB3_RES: the coarsest mesh on which the column is
  * 16 elements high; finer meshes take minutes in 3D */
 #define DB3_RES 8.0
-/* [1] guard on the relative front-speed error: the +3.2 % measured at a/8
- * with room for the spread between meshes (2D slip floor: +2.0 % at a/8,
- * +3.5 % at a/12, +3.4 % at a/18) */
-#define DB3_SPEED_GUARD 0.05
 /* elements across the span: enough for interior nodes between the two
  * slip walls, so that no node sees both walls */
 #define DB3_SPAN_ELEMS 3.0
@@ -79,7 +75,7 @@ int main(void)
     "    boxes:\n"
     "      - {region: tank, min: [0, 0, 0], max: [%.17g, %.17g, %.17g]}\n"
     "    boundaries:\n"
-    "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
+    "      - {name: floor, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
     "      - {name: walls, plane: {point: [0, 0, 0], normal: [1, 0, 0]}}\n"
     "      - {name: walls, plane: {point: [%.17g, 0, 0], normal: [1, 0, 0]}}\n"
     "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 1, 0]}}\n"
@@ -90,6 +86,7 @@ int main(void)
     "    params:\n"
     "      initial: {boxes: [{min: [-1, -1, -1], max: [%.17g, 1, %.17g]}]}\n"
     "      boundaries:\n"
+    "        - {name: floor, type: wall_law}\n"
     "        - {name: walls, type: slip}\n"
     "output:\n"
     "  every: 0.19\n"
@@ -151,14 +148,12 @@ int main(void)
          "tetrahedra, %ld steps, %.2f s wall\n", DB3_RES, DB3_SPAN_ELEMS,
          (long)run->mesh->n_nodes, (long)run->mesh->n_elems,
          run->clock.steps, wall);
-  printf("  front speed dZ/dT = %.4f (measured %.3f, error %+.2f %%; 2D slip "
-         "floor at a/12: +3.5 %%), shifted RMS error %.2f %% (shift %.3f in T), "
-         "volume change %.3f %%\n", speed, DB_SPEED, 100 * err, 100 * rms,
+  printf("  front speed dZ/dT = %.4f (measured %.3f, error %+.2f %%, target %.0f %%; 2D "
+         "wall-law floor at a/12: -1.2 %%), shifted RMS error %.2f %% (shift %.3f in T), "
+         "volume change %.3f %%\n", speed, DB_SPEED, 100 * err, 100 * DB_SPEED_TOL, 100 * rms,
          shift, 100 * dv);
   T_CHECK(np > 10 && nm > 10);
-  if (fabs(err) >= DB_SPEED_TOL)
-    printf("  front speed misses the %.0f %% goal\n", 100 * DB_SPEED_TOL);
-  T_CHECK(fabs(err) < DB3_SPEED_GUARD);
+  T_CHECK(fabs(err) < DB_SPEED_TOL);
   T_CHECK(rms < DB_RMS_TOL);
   T_CHECK(dv < DB_VOLUME_TOL);
   breach_run_destroy(&run);
