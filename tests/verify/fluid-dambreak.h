@@ -35,9 +35,10 @@
 
 struct front { int n; double T[DB_MAX_SAMPLES], Z[DB_MAX_SAMPLES]; };
 
-/* Front Z(T) from probe-floor.csv (t,point,x,y,water_level_set): the last
- * zero crossing of phi along the floor at each sample time. */
-static inline void read_front(const char *dir, struct front *fr)
+/* Front Z(T) from probe-floor.csv (t,point,x,y[,z],water_level_set of a
+ * dim-D run): the last zero crossing of phi along the floor at each
+ * sample time. */
+static inline void read_front(const char *dir, int dim, struct front *fr)
 {
   char path[4300], line[256];
   snprintf(path, sizeof path, "%s/probe-floor.csv", dir);
@@ -50,9 +51,18 @@ static inline void read_front(const char *dir, struct front *fr)
   double tcur = -1, xprev = 0, pprev = 0, front = 0;
   const double scale = sqrt(2 * DB_G / DB_A);
   while (fgets(line, sizeof line, fp)) {
-    double t, x, y, phi;
-    int k;
-    if (sscanf(line, "%lf,%d,%lf,%lf,%lf", &t, &k, &x, &y, &phi) != 5) continue;
+    double v[8]; /* t, point, dim coordinates, phi */
+    int nv = 0;
+    char *s = line, *end;
+    while (nv < 8) {
+      v[nv] = strtod(s, &end);
+      if (end == s) break;
+      nv++;
+      if (*end != ',') break;
+      s = end + 1;
+    }
+    if (nv != 3 + dim) continue;
+    double t = v[0], x = v[2], phi = v[2 + dim];
     if (t != tcur) {
       if (tcur >= 0 && fr->n < DB_MAX_SAMPLES) {
         fr->T[fr->n] = tcur * scale;
@@ -179,7 +189,7 @@ static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
   if (!run) return;
   const char *dir = run->output_dir;
   struct front fr;
-  read_front(dir, &fr);
+  read_front(dir, 2, &fr);
   /* least-squares front speed over 1.43 <= T <= 3.33 */
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int np = 0;

@@ -22,45 +22,6 @@
  * slip walls, so that no node sees both walls */
 #define DB3_SPAN_ELEMS 3.0
 
-/* Front Z(T) from probe-floor.csv (t,point,x,y,z,water_level_set): the
- * last zero crossing of phi along the floor at each sample time. */
-static void read_front3(const char *dir, struct front *fr)
-{
-  char path[4300], line[256];
-  snprintf(path, sizeof path, "%s/probe-floor.csv", dir);
-  FILE *fp = fopen(path, "r");
-  fr->n = 0;
-  if (!fp) {
-    t_fail(__FILE__, __LINE__, "cannot open %s", path);
-    return;
-  }
-  double tcur = -1, xprev = 0, pprev = 0, front = 0;
-  const double scale = sqrt(2 * DB_G / DB_A);
-  while (fgets(line, sizeof line, fp)) {
-    double t, x, y, z, phi;
-    int k;
-    if (sscanf(line, "%lf,%d,%lf,%lf,%lf,%lf", &t, &k, &x, &y, &z, &phi) != 6)
-      continue;
-    if (t != tcur) {
-      if (tcur >= 0 && fr->n < DB_MAX_SAMPLES) {
-        fr->T[fr->n] = tcur * scale;
-        fr->Z[fr->n++] = front / DB_A;
-      }
-      tcur = t;
-      front = 0;
-    } else if (pprev < 0 && phi >= 0) {
-      front = xprev + (x - xprev) * (-pprev) / (phi - pprev);
-    }
-    xprev = x;
-    pprev = phi;
-  }
-  if (tcur >= 0 && fr->n < DB_MAX_SAMPLES) {
-    fr->T[fr->n] = tcur * scale;
-    fr->Z[fr->n++] = front / DB_A;
-  }
-  fclose(fp);
-}
-
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
@@ -105,7 +66,7 @@ int main(void)
     return t_done("verify/fluid-dambreak3d");
   }
   struct front fr;
-  read_front3(run->output_dir, &fr);
+  read_front(run->output_dir, 3, &fr);
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int np = 0;
   for (int k = 0; k < fr.n; k++) {
