@@ -16,33 +16,6 @@
  * the sums in the distance can differ */
 #define FAIL_MATCH 1e-12
 
-static const char scene_fmt[] =
-  "breach: 1\n"
-  "mesh:\n"
-  "  geometry:\n"
-  "    dim: 2\n"
-  "    size: 0.1\n"
-  "    polygons:\n"
-  "      - {region: box, points: [[0, 0], [2, 0], [2, 0.8], [0, 0.8]]}\n"
-  "    boundaries:\n"
-  "      - {name: floor, from: [0, 0], to: [2, 0]}\n"
-  "      - {name: sides, from: [0, 0], to: [0, 0.8]}\n"
-  "      - {name: sides, from: [2, 0], to: [2, 0.8]}\n"
-  "      - {name: top, from: [0, 0.8], to: [2, 0.8]}\n"
-  "time: {end: %g, dt_max: 0.01}\n"
-  "modules:\n"
-  "  - name: pfem2\n"
-  "    plugin: pfem2\n"
-  "    params:\n"
-  "      rockfill: {boxes: [{min: [0, 0], max: [0.8, 0.6]}]}\n"
-  "      constitutive: {law: visco-rigid, viscosity: 0.01, friction_deg: 30}\n"
-  "      boundaries:\n"
-  "        - {name: floor, type: noslip}\n"
-  "        - {name: sides, type: slip}\n"
-  "        - {name: top, type: pressure}\n"
-  "      toe: [%g, 0]\n"
-  "      tolerance: 1e-2\n";
-
 /* Last value of column `col` of the module's series. */
 static double series_last(const char *name, int col)
 {
@@ -69,7 +42,9 @@ int main(void)
 {
   breach_ctx *ctx = t_ctx();
   char scene[2048];
-  snprintf(scene, sizeof scene, scene_fmt, FAIL_END, FAIL_TOE_X);
+  char toe[64];
+  snprintf(toe, sizeof toe, "      toe: [%g, 0]\n", FAIL_TOE_X);
+  pfem2_collapse_scene(scene, sizeof scene, FAIL_END, toe);
   double wall = 0;
   breach_run *run = pfem2_run(ctx, "failure", scene, &wall);
   if (run) {

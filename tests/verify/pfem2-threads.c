@@ -13,32 +13,6 @@
 #define THREADS_END 0.3     /* [s] the face is collapsing: the rockfill moves,
                                the viscosity iterates and particles reseed */
 
-static const char scene_fmt[] =
-  "breach: 1\n"
-  "mesh:\n"
-  "  geometry:\n"
-  "    dim: 2\n"
-  "    size: 0.1\n"
-  "    polygons:\n"
-  "      - {region: box, points: [[0, 0], [2, 0], [2, 0.8], [0, 0.8]]}\n"
-  "    boundaries:\n"
-  "      - {name: floor, from: [0, 0], to: [2, 0]}\n"
-  "      - {name: sides, from: [0, 0], to: [0, 0.8]}\n"
-  "      - {name: sides, from: [2, 0], to: [2, 0.8]}\n"
-  "      - {name: top, from: [0, 0.8], to: [2, 0.8]}\n"
-  "time: {end: %g, dt_max: 0.01}\n"
-  "modules:\n"
-  "  - name: pfem2\n"
-  "    plugin: pfem2\n"
-  "    params:\n"
-  "      rockfill: {boxes: [{min: [0, 0], max: [0.8, 0.6]}]}\n"
-  "      constitutive: {law: visco-rigid, viscosity: 0.01, friction_deg: 30}\n"
-  "      boundaries:\n"
-  "        - {name: floor, type: noslip}\n"
-  "        - {name: sides, type: slip}\n"
-  "        - {name: top, type: pressure}\n"
-  "      tolerance: 1e-2\n";
-
 struct snapshot {
   size_t n_nodes, n_particles;
   double *u, *p, *phase, *x;
@@ -57,7 +31,7 @@ static int run_with(breach_ctx *ctx, int threads, struct snapshot *s)
 {
   char name[32], scene[2048];
   snprintf(name, sizeof name, "threads-%d", threads);
-  snprintf(scene, sizeof scene, scene_fmt, THREADS_END);
+  pfem2_collapse_scene(scene, sizeof scene, THREADS_END, "");
   omp_set_num_threads(threads);
   breach_run *run = pfem2_run(ctx, name, scene, &s->wall);
   if (!run) return 1;
