@@ -3,11 +3,43 @@
  * 0.02 m) in 2D, and on the coarse mesh in 3D (a slab): elements,
  * particles, wall time, nonlinear iterations per step, slope angle error,
  * the time per nonlinear iteration per 1 000 elements and the rockfill
- * volume change. */
+ * volume change.  Then the same collapse made slow (mu_s = BENCH_MU_SLOW:
+ * Reynolds number below 1 once the face has fallen), and the stability of
+ * slopes built at rest at phi -+ 2 deg and at the criterion's static limit
+ * phi_MC = asin(tan phi) -+ 2 deg (docs/theory-pfem2.md, "Static
+ * slopes"). */
 #include "../verify/pfem2-slope.h"
 
 #define BENCH_END 2.0       /* [s] the collapse is over after about 1 s */
 #define BENCH_H_3D 0.1      /* [m] 3D: the coarse mesh only (CI-like time) */
+#define BENCH_MU_SLOW 1e3   /* [Pa s] the slow collapse: the face's fall
+                               peaks at 0.55 m/s, Re = 0.8 on the block */
+#define BENCH_END_SLOW 6.0  /* [s] the slow collapse creeps at 1e-2 m/s */
+#define BENCH_DELTA 2.0     /* [deg] the case's tolerance */
+
+static void slow_row(breach_ctx *ctx, double h, double phi)
+{
+  struct slope_result r;
+  const struct slope_case sc = {2, h, phi, BENCH_END_SLOW, 0.0, BENCH_MU_SLOW};
+  if (slope_run_case(ctx, &sc, &r)) return;
+  printf("%6.2f %6g %9ld %10.2f %8.2f %8.1f %+8.1f %10.2g %+9.1f\n", h, phi,
+         r.elements, r.wall, r.iterations, r.angle_deg, r.angle_deg - phi,
+         r.speed_end, 100 * r.volume_change);
+  fflush(stdout);
+}
+
+static void bracket_row(breach_ctx *ctx, double h, double phi, double beta,
+                        const char *what)
+{
+  struct slope_result r;
+  const struct slope_case sc = {2, h, phi, BENCH_END, beta, SLOPE_MU_S};
+  if (slope_run_case(ctx, &sc, &r)) return;
+  printf("%6.2f %6g %-15s %6.1f %9ld %10.2f %8.2f %8.2f %10.2g %s\n", h, phi,
+         what, beta, r.elements, r.wall, r.angle0_deg, r.angle_deg,
+         r.speed_end, slope_holds(&r) ? "holds" : slope_fails(&r) ? "fails"
+                                                            : "undecided");
+  fflush(stdout);
+}
 
 static void row(breach_ctx *ctx, int dim, double h, double phi)
 {
@@ -34,6 +66,27 @@ int main(void)
   for (int k = 0; k < 3; k++)
     for (int j = 0; j < 5; j++) row(ctx, 2, sizes[k], phis[j]);
   for (int j = 0; j < 5; j++) row(ctx, 3, BENCH_H_3D, phis[j]);
+  printf("\nslow settlement, mu_s = %g Pa s, %g s simulated\n", BENCH_MU_SLOW,
+         BENCH_END_SLOW);
+  printf("%6s %6s %9s %10s %8s %8s %8s %10s %9s\n", "h [m]", "phi",
+         "elements", "wall [s]", "it/step", "angle", "error", "speed end",
+         "volume %");
+  for (int k = 0; k < 3; k++)
+    for (int j = 0; j < 5; j++) slow_row(ctx, sizes[k], phis[j]);
+  printf("\nslopes built at rest, %g s simulated\n", BENCH_END);
+  printf("%6s %6s %-15s %6s %9s %10s %8s %8s %10s %s\n", "h [m]", "phi",
+         "slope", "built", "elements", "wall [s]", "first", "end",
+         "speed end", "");
+  for (int k = 0; k < 3; k++)
+    for (int j = 0; j < 5; j++) {
+      double phi = phis[j], limit = slope_static_limit(phi);
+      bracket_row(ctx, sizes[k], phi, phi - BENCH_DELTA, "phi - delta");
+      bracket_row(ctx, sizes[k], phi, phi + BENCH_DELTA, "phi + delta");
+      if (limit < 90 - BENCH_DELTA) {
+        bracket_row(ctx, sizes[k], phi, limit - BENCH_DELTA, "phi_MC - delta");
+        bracket_row(ctx, sizes[k], phi, limit + BENCH_DELTA, "phi_MC + delta");
+      }
+    }
   breach_ctx_destroy(&ctx);
   return t_done("bench-pfem2");
 }

@@ -27,6 +27,7 @@ verify_tests += {
 verify_tests += {
   'pfem2-tank' : files('pfem2-tank.c'),
   'pfem2-settlement' : files('pfem2-settlement.c'),
+  'pfem2-repose' : files('pfem2-repose.c'),
 }
 
 foreach name, src : verify_tests

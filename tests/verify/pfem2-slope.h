@@ -10,6 +10,7 @@
 #include "pfem2-test.h"
 
 #include <math.h>
+#include <stdbool.h>
 
 #define SLOPE_WIDTH 0.8     /* [m] block */
 #define SLOPE_HEIGHT 0.6    /* [m] block */
@@ -32,6 +33,9 @@ struct slope_result {
   double iterations;      /* nonlinear iterations per step */
   double volume_change;   /* [1] relative change of the rockfill volume */
   double dt_min;          /* [s] smallest accepted step */
+  double angle0_deg;      /* slope measured at t = 0 */
+  double speed_end;       /* [m/s] largest rockfill speed, last step */
+  double speed_max;       /* [m/s] largest rockfill speed of the run */
 };
 
 /* Surface height of the rockfill per column of width dx from the
@@ -95,12 +99,31 @@ static double slope_angle(breach_run *run, int dim, double dx)
   return atan(fabs(slope)) * 180.0 / M_PI;
 }
 
-/* Run the collapse in dim = 2 or 3 on a mesh of size h for friction angle
- * phi [deg] over t_end [s]. */
-static int slope_run(breach_ctx *ctx, int dim, double h, double phi,
-                     double t_end, struct slope_result *r)
+/* One run: the vertical block (beta_deg = 0) or a slope built at beta_deg
+ * (the rockfill region a polygon: crest from the wall to SLOPE_CREST, face
+ * at beta_deg down to the floor), at rest at the start; viscosity the
+ * law's mu_s [Pa s]. */
+struct slope_case {
+  int dim;
+  double h;          /* [m] mesh size */
+  double phi;        /* [deg] friction angle of the law */
+  double t_end;      /* [s] */
+  double beta_deg;   /* [deg] initial slope; 0: vertical face */
+  double viscosity;  /* [Pa s] mu_s of the law */
+};
+
+#define SLOPE_MU_S 0.01     /* [Pa s] thesis table 4.2 */
+#define SLOPE_CREST 0.3     /* [m] crest width of a built slope: the face
+                               of a 27 deg slope ends 1.48 m from the wall,
+                               inside the 2 m box */
+#define SLOPE_FIRST 0.01    /* [s] one step (dt_max): the slope as built */
+
+static void slope_scene(const struct slope_case *sc, double t_end,
+                        char *text, size_t size)
 {
-  char text[4096], name[64], geometry[1536], gravity[64];
+  char geometry[1536], gravity[64], region[256];
+  const int dim = sc->dim;
+  const double h = sc->h, phi = sc->phi;
   const double W = SLOPE_BOX_W, H = SLOPE_BOX_H, D = SLOPE_SLAB;
   if (dim == 2) {
     snprintf(geometry, sizeof geometry,
@@ -127,11 +150,20 @@ static int slope_run(breach_ctx *ctx, int dim, double h, double phi,
       W, D, H, W, D, H);
     snprintf(gravity, sizeof gravity, "[0, 0, -9.81]");
   }
-  char rmin[64], rmax[64];
-  snprintf(rmin, sizeof rmin, dim == 2 ? "[0, 0]" : "[0, 0, 0]");
-  if (dim == 2) snprintf(rmax, sizeof rmax, "[%g, %g]", SLOPE_WIDTH, SLOPE_HEIGHT);
-  else snprintf(rmax, sizeof rmax, "[%g, %g, %g]", SLOPE_WIDTH, D, SLOPE_HEIGHT);
-  snprintf(text, sizeof text,
+  if (sc->beta_deg > 0) {
+    double toe = SLOPE_CREST + SLOPE_HEIGHT / tan(sc->beta_deg * M_PI / 180);
+    snprintf(region, sizeof region,
+             "{polygons: [[[0, 0], [%.6f, 0], [%g, %g], [0, %g]]]}", toe,
+             SLOPE_CREST, SLOPE_HEIGHT, SLOPE_HEIGHT);
+  } else if (dim == 2) {
+    snprintf(region, sizeof region, "{boxes: [{min: [0, 0], max: [%g, %g]}]}",
+             SLOPE_WIDTH, SLOPE_HEIGHT);
+  } else {
+    snprintf(region, sizeof region,
+             "{boxes: [{min: [0, 0, 0], max: [%g, %g, %g]}]}", SLOPE_WIDTH, D,
+             SLOPE_HEIGHT);
+  }
+  snprintf(text, size,
     "breach: 1\n"
     "mesh:\n"
     "  geometry:\n"
@@ -144,17 +176,39 @@ static int slope_run(breach_ctx *ctx, int dim, double h, double phi,
     "    plugin: pfem2\n"
     "    params:\n"
     "      gravity: %s\n"
-    "      rockfill: {boxes: [{min: %s, max: %s}]}\n"
-    "      constitutive: {law: visco-rigid, viscosity: 0.01, friction_deg: %g}\n"
+    "      rockfill: %s\n"
+    "      constitutive: {law: visco-rigid, viscosity: %g, friction_deg: %g}\n"
     "      boundaries:\n"
     "        - {name: floor, type: noslip}\n"
     "        - {name: sides, type: slip}\n"
     "        - {name: top, type: pressure}\n"
     "      toe: %s\n"
     "      tolerance: %g\n",
-    dim, h, geometry, t_end, gravity, rmin, rmax, phi,
+    dim, h, geometry, t_end, gravity, region, sc->viscosity, phi,
     dim == 2 ? "[0.8, 0]" : "[0.8, 0.1, 0]", SLOPE_TOLERANCE);
-  snprintf(name, sizeof name, "slope-%dd-h%g-phi%g", dim, h, phi);
+}
+
+/* Run a case; r->speed_end is the largest rockfill particle speed of the
+ * last step and r->speed_max the largest over the run [m/s], r->angle0_deg
+ * the slope measured the same way after the first step (SLOPE_FIRST). */
+static int slope_run_case(breach_ctx *ctx, const struct slope_case *sc,
+                          struct slope_result *r)
+{
+  char text[4096], name[96], name0[112];
+  const int dim = sc->dim;
+  const double h = sc->h;
+  if (sc->beta_deg > 0 && dim != 2) return BREACH_ERR_INPUT;
+  snprintf(name, sizeof name, "slope-%dd-h%g-phi%g-b%g-mu%g", dim, h, sc->phi,
+           sc->beta_deg, sc->viscosity);
+  /* the slope as built, measured after one step */
+  snprintf(name0, sizeof name0, "%s-first", name);
+  slope_scene(sc, SLOPE_FIRST, text, sizeof text);
+  double wall0;
+  breach_run *run0 = pfem2_run(ctx, name0, text, &wall0);
+  if (!run0) return BREACH_ERR_SOLVER;
+  r->angle0_deg = slope_angle(run0, dim, h);
+  breach_run_destroy(&run0);
+  slope_scene(sc, sc->t_end, text, sizeof text);
   breach_run *run = pfem2_run(ctx, name, text, &r->wall);
   if (!run) return BREACH_ERR_SOLVER;
   r->angle_deg = slope_angle(run, dim, h);
@@ -164,14 +218,17 @@ static int slope_run(breach_ctx *ctx, int dim, double h, double phi,
   r->iterations = NAN;
   r->volume_change = NAN;
   r->dt_min = NAN;
+  r->speed_end = NAN;
+  r->speed_max = NAN;
   breach_run_destroy(&run);
-  /* iterations per step and the volume change from the module's series */
+  /* iterations per step, speeds and the volume change from the series */
   char path[4400], line[512];
   snprintf(path, sizeof path, "%s/out-%s/series-pfem2.csv", t_tmpdir(), name);
   FILE *fp = fopen(path, "r");
   if (!fp) return BREACH_OK;
   double its = 0, v0 = NAN, v1 = NAN;
   r->dt_min = INFINITY;
+  r->speed_max = 0;
   long rows = 0;
   while (fgets(line, sizeof line, fp)) {
     double v[9];
@@ -179,6 +236,8 @@ static int slope_run(breach_ctx *ctx, int dim, double h, double phi,
                &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8]) != 9) continue;
     its += v[2];
     r->dt_min = fmin(r->dt_min, v[1]);
+    r->speed_max = fmax(r->speed_max, v[6]);
+    r->speed_end = v[6];
     if (!rows) v0 = v[5];
     v1 = v[5];
     rows++;
@@ -189,6 +248,47 @@ static int slope_run(breach_ctx *ctx, int dim, double h, double phi,
     r->volume_change = v1 / v0 - 1.0;
   }
   return BREACH_OK;
+}
+
+/* The stability of a slope built at rest (docs/theory-pfem2.md, "Static
+ * slopes"): it holds when after the run its rockfill is still
+ * (SLOPE_REST) and its angle has not moved (SLOPE_STILL_DEG); it fails when
+ * it moves on (SLOPE_MOVING) or its angle fell by SLOPE_FALL_DEG. */
+#define SLOPE_REST 1e-3       /* [m/s] the creep of a standing slope is
+                                 1e-6 to 1e-4, a failing one 0.1 and more */
+#define SLOPE_STILL_DEG 0.5   /* [deg] half the angle's measurement spread */
+#define SLOPE_MOVING 1e-2     /* [m/s] ten times SLOPE_REST */
+#define SLOPE_FALL_DEG 1.0    /* [deg] twice SLOPE_STILL_DEG */
+
+static inline bool slope_holds(const struct slope_result *r)
+{
+  return r->speed_end < SLOPE_REST &&
+         fabs(r->angle_deg - r->angle0_deg) < SLOPE_STILL_DEG;
+}
+
+static inline bool slope_fails(const struct slope_result *r)
+{
+  return r->speed_end > SLOPE_MOVING ||
+         r->angle0_deg - r->angle_deg > SLOPE_FALL_DEG;
+}
+
+/* [deg] the largest slope the yield criterion admits at rest: sqrt(J2) =
+ * p tan(phi) in plane strain is Mohr-Coulomb with sin(phi_MC) = tan(phi),
+ * and a cohesionless Mohr-Coulomb slope stands up to phi_MC; 90 when
+ * tan(phi) >= 1 (no compressive state yields) */
+static inline double slope_static_limit(double phi_deg)
+{
+  double t = tan(phi_deg * M_PI / 180);
+  return t >= 1 ? 90.0 : asin(t) * 180 / M_PI;
+}
+
+/* The collapse of the vertical face in dim = 2 or 3 on a mesh of size h for
+ * friction angle phi [deg] over t_end [s]. */
+static inline int slope_run(breach_ctx *ctx, int dim, double h, double phi,
+                     double t_end, struct slope_result *r)
+{
+  const struct slope_case sc = {dim, h, phi, t_end, 0.0, SLOPE_MU_S};
+  return slope_run_case(ctx, &sc, r);
 }
 
 #endif
