@@ -32,6 +32,7 @@ verify_tests += {
   'pfem2-settlement' : files('pfem2-settlement.c'),
   'pfem2-failure' : files('pfem2-failure.c'),
   'pfem2-bingham' : files('pfem2-bingham.c'),
+  'pfem2-repose' : files('pfem2-repose.c'),
 }
 
 # structure: pfem2, results independent of the thread count
