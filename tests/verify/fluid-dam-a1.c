@@ -2,25 +2,57 @@
  * homogeneous rockfill dam of examples/dam-a1 (Ergun, Q = 25.46 l/s) must
  * reach a steady state, discharge out equal to discharge in within 1 %.
  *
- * The example scene is run as it is, with three lines overridden to fit
- * CI: the mesh size (0.1 m instead of 0.05 m), the end time, and the
- * initial water, a staircase near the steady state of the full run
- * (docs/theory-fluid.md: reservoir 0.58 m, about 0.49 m under the crest,
- * tailwater 0.04 m) instead of the 0.55 m level that the inlet fills over
- * some 300 s.  Out = in is judged on the ledger over the final window;
- * the bottom pressure head at a few stations is printed beside the full
- * run's; the stored volume must be steady too (its rate within 1 % of
- * Q). */
+ * The example scene is run as it is, with two lines overridden to fit CI:
+ * the mesh size (0.1 m instead of 0.05 m) and the end time.  It starts
+ * from still water at 0.6 m over the reservoir and the dam; the dam
+ * drains through its seepage face while the inlet fills the reservoir,
+ * with a time constant of some 20 s (reservoir area over the slope of the
+ * dam's discharge with head), so the last A1_WINDOW seconds are steady.
+ * The window is long against the reservoir's slosh period (2 L / sqrt(g
+ * H) = 1.6 s for L = 1.9 m, H = 0.6 m).  Steady means: the ledger's out
+ * equals its in within 1 % over the window, and the stored volume drifts by
+ * less than 1 % of Q, both from the ledger and from the reservoir's level
+ * (upstream bottom head at the window's two ends times the reservoir's
+ * surface width).
+ *
+ * The thesis' measured heads are shown only in a figure, so the upstream
+ * head is compared with Dupuit-Forchheimer's: with Ergun's drop per length
+ * i(u) = rho g (a u + b u^2), u = q / h, the depth h of the 1D seepage
+ * flow obeys -dh/dx = a q / h + b q^2 / h^2, hence a dam of seepage
+ * length L carries q at the upstream depth H with
+ *   L = int_0^H h^2 / (a q h + b q^2) dh
+ * (free outfall at the toe, h = 0).  The upstream face is 1.5 H long under
+ * water; Casagrande's entry point lies 0.3 of that inside the water's edge,
+ * so L = x_toe - 0.7 * 1.5 H.  Dupuit neglects the vertical flow and the
+ * seepage face: a reference within a few per cent, not an exact one. */
 #include "fluid-ledger.h"
 
 #include <stdio.h>
 
-#define A1_Q 0.02546      /* [m^3/s] discharge (per 1 m of flume width) */
-#define A1_END 200.0      /* [s] end time: the staircase drains to the steady state */
-#define A1_WINDOW 20.0    /* [s] final window */
-#define A1_STEADY 0.01    /* [1] out = in within 1 % */
+#define A1_Q 0.02546      /* [m^2/s] discharge (25.46 l/s over 1 m of flume) */
+#define A1_SIZE "size: 0.1" /* CI mesh (the example's 0.05 m takes minutes) */
+#define A1_END 120.0      /* [s] end time: some five relaxation times */
+#define A1_WINDOW 40.0    /* [s] final window, 25 slosh periods */
+#define A1_STEADY 0.01    /* [1] out = in, and the drift, within 1 % of Q */
 #define A1_INFLOW 0.005   /* [1] ledger inflow vs Q */
-#define A1_RHO_G 9810.0   /* [Pa/m] rho g of the scene's water */
+#define A1_RHO 1000.0     /* [kg/m^3] the scene's water */
+#define A1_MU 1e-3        /* [Pa s] the scene's water */
+#define A1_G 9.81         /* [m/s^2] */
+#define A1_N 0.4052       /* [1] rockfill porosity (thesis table 4.5) */
+#define A1_D 0.03504      /* [m] rockfill D50 (thesis table 4.5) */
+#define A1_TOE 3.3        /* [m] downstream toe (scene geometry) */
+#define A1_SLOPE 1.5      /* [1] upstream slope, horizontal per vertical */
+#define A1_RES_X -1.0     /* [m] upstream end of the reservoir (the inlet) */
+#define A1_RES_PROBE -0.5 /* [m] reservoir station, half-way to the dam */
+#define A1_FLOOR 1e-6     /* [m] height of the floor samples: inside the mesh */
+#define A1_CASA 0.3       /* [1] Casagrande's entry shift, fraction of the
+                             wetted slope's horizontal length */
+#define A1_DUPUIT 0.05    /* [1] upstream head vs Dupuit-Forchheimer */
+/* Ergun: i = 150 mu (1-n)^2 u / (n^3 D^2) + 1.75 rho (1-n) u^2 / (n^3 D) */
+#define A1_ERGUN_A 150.0  /* [1] viscous constant of Ergun's law */
+#define A1_ERGUN_B 1.75   /* [1] inertial constant of Ergun's law */
+#define A1_QUAD 2000      /* midpoint-rule intervals of the L(H) integral */
+#define A1_BISECT 60      /* bisection steps of H (2^-60 of the bracket) */
 #define A1_BYTES 16384    /* the scene's text */
 
 /* Replace the first `from` in text by `to`; 0 if absent. */
@@ -35,6 +67,68 @@ static int replace(char *text, size_t size, const char *from, const char *to)
   return 1;
 }
 
+/* [m] seepage length that carries q at upstream depth H
+ * (Dupuit-Forchheimer with Ergun's law, see the file's comment). */
+static double dupuit_length(double H, double q)
+{
+  const double n = A1_N, D = A1_D, rg = A1_RHO * A1_G;
+  const double a = A1_ERGUN_A * A1_MU * (1 - n) * (1 - n) / (n * n * n * D * D) / rg;
+  const double b = A1_ERGUN_B * A1_RHO * (1 - n) / (n * n * n * D) / rg;
+  double s = 0;
+  for (int k = 0; k < A1_QUAD; k++) {
+    double h = (k + 0.5) * H / A1_QUAD;
+    s += h * h / (a * q * h + b * q * q) * H / A1_QUAD;
+  }
+  return s;
+}
+
+/* [m] upstream depth of Dupuit-Forchheimer's dam carrying q. */
+static double dupuit_depth(double q)
+{
+  double lo = 0, hi = A1_TOE / ((1 - A1_CASA) * A1_SLOPE);
+  for (int it = 0; it < A1_BISECT; it++) {
+    double H = 0.5 * (lo + hi);
+    if (dupuit_length(H, q) < A1_TOE - (1 - A1_CASA) * A1_SLOPE * H) lo = H;
+    else hi = H;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/* Pressure [Pa] of the floor probe's point nearest x at the samples
+ * nearest t0 and t1; 1 if both were found. */
+static int floor_pressure(const char *dir, double x, double t0, double t1,
+                          double *p0, double *p1)
+{
+  char file[4300], line[512];
+  snprintf(file, sizeof file, "%s/probe-floor.csv", dir);
+  FILE *fp = fopen(file, "r");
+  if (!fp) return 0;
+  double best0 = INFINITY, best1 = INFINITY, dx = INFINITY;
+  /* the point nearest x first, then its samples nearest t0 and t1 */
+  double t, px, py, p;
+  int k;
+  while (fgets(line, sizeof line, fp))
+    if (sscanf(line, "%lf,%d,%lf,%lf,%lf", &t, &k, &px, &py, &p) == 5 &&
+        fabs(px - x) < dx)
+      dx = fabs(px - x);
+  rewind(fp);
+  while (fgets(line, sizeof line, fp)) {
+    if (sscanf(line, "%lf,%d,%lf,%lf,%lf", &t, &k, &px, &py, &p) != 5 ||
+        fabs(px - x) > dx)
+      continue;
+    if (fabs(t - t0) < best0) {
+      best0 = fabs(t - t0);
+      *p0 = p;
+    }
+    if (fabs(t - t1) < best1) {
+      best1 = fabs(t - t1);
+      *p1 = p;
+    }
+  }
+  fclose(fp);
+  return isfinite(best0) && isfinite(best1);
+}
+
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
@@ -46,33 +140,46 @@ int main(void)
   text[len] = 0;
   char end[64];
   snprintf(end, sizeof end, "end: %g s", A1_END);
-  T_CHECK(replace(text, sizeof text, "size: 0.05", "size: 0.1"));
-  T_CHECK(replace(text, sizeof text, "end: 300 s", end));
-  T_CHECK(replace(text, sizeof text, "initial: {level: 0.55 m}",
-                  "initial: {boxes: [{min: [-2, -1], max: [0.9, 0.58]}, "
-                  "{min: [0.9, -1], max: [2.2, 0.5]}, {min: [2.2, -1], "
-                  "max: [3.0, 0.3]}, {min: [3.0, -1], max: [6, 0.05]}]}"));
+  T_CHECK(replace(text, sizeof text, "size: 0.05", A1_SIZE));
+  T_CHECK(replace(text, sizeof text, "end: 200 s", end));
   breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-a1", text);
   if (run) {
+    const double rg = A1_RHO * A1_G;
     double in, out, ds, tot[3];
     T_CHECK(fluid_ledger(run->output_dir, "water", A1_WINDOW, &in, &out, &ds,
                          tot));
-    printf("  last %g s: in %.5f m^3/s (Q %.5f, %+.2f %%), out %.5f m^3/s "
-           "(out - in %+.2f %%, target %.0f %%), stored %+.2e m^3/s\n",
+    printf("  last %g s: in %.5f m^2/s (Q %.5f, %+.2f %%), out %.5f m^2/s "
+           "(out - in %+.2f %%, target %.0f %%), stored %+.2f %% of Q\n",
            A1_WINDOW, in, A1_Q, 100 * (in - A1_Q) / A1_Q, out,
-           100 * (out - in) / in, 100 * A1_STEADY, ds);
+           100 * (out - in) / in, 100 * A1_STEADY, 100 * ds / A1_Q);
     T_CHECK(fabs(in - A1_Q) < A1_INFLOW * A1_Q);
-    T_CHECK(fabs(out - in) < A1_STEADY * in);
-    T_CHECK(fabs(ds) < A1_STEADY * in);
-    /* bottom head at stations and the full run's values (h = 0.05 m) */
-    const double xs[5] = {-0.5, 1.0, 1.8, 2.6, 3.0};
-    const double full[5] = {0.578, 0.544, 0.463, 0.336, 0.19};
-    for (int k = 0; k < 5; k++) {
-      double x[2] = {xs[k], 1e-6};
-      double h = fluid_sample(run, "water_pressure", 0, x) / A1_RHO_G;
-      printf("  bottom head at x = %+.1f m: %.3f m (h = 0.05 m run: %.3f "
-             "m)\n", xs[k], h, full[k]);
-      T_CHECK(isfinite(h) && h >= 0);
+    T_CHECK(fabs(out - in) < A1_STEADY * A1_Q);
+    T_CHECK(fabs(ds) < A1_STEADY * A1_Q);
+    /* the reservoir's level over the window */
+    const double xr = A1_RES_PROBE;
+    double p0 = NAN, p1 = NAN;
+    T_CHECK(floor_pressure(run->output_dir, xr, A1_END - A1_WINDOW, A1_END,
+                           &p0, &p1));
+    const double H = p1 / rg;
+    const double width = -A1_RES_X + A1_SLOPE * H; /* reservoir surface */
+    const double drift = (p1 - p0) / rg * width / A1_WINDOW;
+    printf("  reservoir head at x = %.1f m: %.4f m at t = %g s, %.4f m at "
+           "%g s: drift %+.2f %% of Q (target %.0f %%)\n", xr, p0 / rg,
+           A1_END - A1_WINDOW, H, A1_END, 100 * drift / A1_Q,
+           100 * A1_STEADY);
+    T_CHECK(fabs(drift) < A1_STEADY * A1_Q);
+    const double Hd = dupuit_depth(A1_Q);
+    printf("  upstream head %.3f m, Dupuit-Forchheimer with Ergun %.3f m "
+           "(%+.1f %%, target %.0f %%)\n", H, Hd, 100 * (H - Hd) / Hd,
+           100 * A1_DUPUIT);
+    T_CHECK(fabs(H - Hd) < A1_DUPUIT * Hd);
+    /* the bottom head profile under the dam */
+    const double xs[6] = {-0.5, 0.5, 1.0, 1.8, 2.6, 3.0};
+    for (int k = 0; k < 6; k++) {
+      double x[2] = {xs[k], A1_FLOOR};
+      double h = fluid_sample(run, "water_pressure", 0, x) / rg;
+      printf("  bottom head at x = %+.1f m: %.3f m\n", xs[k], h);
+      T_CHECK(isfinite(h) && h >= 0 && h <= H);
     }
     breach_run_destroy(&run);
   }

@@ -16,6 +16,7 @@ verify_tests += {
 verify_tests += {
   'fluid-dupuit' : files('fluid-dupuit.c'),
   'fluid-ledger' : files('fluid-ledger.c'),
+  'fluid-dam-a1' : files('fluid-dam-a1.c'),
 }
 
 # structure: constitutive laws
@@ -39,15 +40,3 @@ foreach name, src : verify_tests
     depends : breach_plugin_targets,
     timeout : 300)
 endforeach
-
-# Dam A1 steady state: not yet met (out - in -1.5 % at 200 s on the coarse
-# mesh, the reservoir still drains and refills), so kept out of the verify
-# suite: `meson test -C build --suite open`.
-test('verify/fluid-dam-a1',
-  executable('verify-fluid-dam-a1', files('fluid-dam-a1.c'),
-    dependencies : [test_common_dep],
-    export_dynamic : true),
-  suite : ['open', 'bench'],
-  env : test_env,
-  depends : breach_plugin_targets,
-  timeout : 300)
