@@ -3,8 +3,7 @@
 # wide, rigid rockfill, Ergun's law.  Results: the bottom pressure head
 # along the flume floor (probe `floor`; head = water_pressure / (rho g))
 # and the phreatic line (the zero of water_level_set along verticals:
-# probes `phreatic-xNNN` at x = NNN/100 m
-# along verticals, and the contour in the field images).
+# probes `phreatic-xNNN` at x = NNN/100 m; and the contour in the images).
 #
 #   build/breach run -f examples/dam-a1/scene.yaml          (1-2 min, 2 cores)
 #   build/breach plot out/dam-a1 --field water_pressure --contour water_level_set

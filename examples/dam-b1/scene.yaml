@@ -1,47 +1,55 @@
 # Dam B, case B1 of the thesis (section 4.3.4.2): a rockfill dam with a
 # rigid impervious screen on its upstream face; the water enters at crest
 # level at the upper left and reaches the rockfill through the crest.
-# Rigid rockfill; the steady bottom pressure head along the floor is the
-# result (probe `floor`; head = water_pressure / (rho g)).
+# Rigid rockfill, Ergun's law.  Results: the steady bottom pressure head
+# along the floor (probe `floor`; head = water_pressure / (rho g)) and the
+# phreatic line (probes `phreatic-xNNN` at x = NNN/100 m, the zero of
+# water_level_set along verticals; the contour in the field images).
+#
+#   build/breach run -f examples/dam-b1/scene.yaml
+#   build/breach plot out/dam-b1 --field water_pressure --contour water_level_set
+#
+# As in the thesis the upstream reservoir is not simulated (behind an
+# impervious screen it is still water): the mesh is the dam and the air
+# over its crest, and the screen, the dam's upstream face, is a rigid wall
+# of the mesh with a slip condition.  The inlet is the left side of the
+# air above the crest, from the crest (1.0 m) to 1.1 m, a discharge of
+# 25.46 l/s over a 1 m wide flume.  Its `level` is the incoming stream's
+# surface: the inlet's nodes stay wet, so the whole discharge enters (a
+# node exactly on the surface is dry, hence the level lies 2 cm above the
+# inlet's top).  Downstream, the dam's slope is a seepage face with free
+# outfall (as in examples/dam-a1, where the reasons are given), and the
+# right side of the air over the crest lets water overtopping the crest
+# leave.
 #
 # The geometry is RECONSTRUCTED (see VALIDATION.md "Dam geometry"): H =
-# 1.0 m, downstream slope 1.5H:1V, crest 0.3 m; the upstream face carries
-# the screen, modelled as a 3 cm band of nearly impervious material
-# (porosity 0.3, D = 0.02 mm: its Ergun resistance is about 1e6 times the
-# rockfill's) because the kernel has no internal walls; the inlet is the
-# left boundary between y = 1.0 and 1.1 m.  Thesis table 4.5 material for
-# the rockfill.  Element size 0.03 m (the thesis used 0.015 m where the jet
-# falls and 0.03 m elsewhere).
-#
-#   build/breach run examples/dam-b1/scene.yaml
+# 1.0 m, both slopes 1.5H:1V, crest 0.3 m.  Thesis table 4.5 material.
+# Element size 0.05 m (steady after about 60 s; 40 s wall on 2 shared
+# cores); the thesis used 0.03 m, and 0.015 m where the water enters:
+# set size: 0.03 for that (about 4 times the wall time).
 breach: 1
 title: dam B, case B1 (impervious upstream face, inflow at crest level)
 
 mesh:
   geometry:
     dim: 2
-    size: 0.03
+    size: 0.05
     polygons:
-      - region: screen
-        points: [[0, 0], [0.06, 0], [1.5, 0.96], [1.5, 1.0]]
       - region: dam
-        points: [[0.06, 0], [3.3, 0], [1.8, 1.0], [1.5, 1.0], [1.5, 0.96]]
-      - region: upstream
-        points: [[0, 0], [1.5, 1.0], [1.5, 1.3], [0, 1.3], [0, 1.1], [0, 1.0]]
+        points: [[0, 0], [3.3, 0], [1.8, 1.0], [1.5, 1.0]]
       - region: above
-        points: [[1.5, 1.0], [1.8, 1.0], [1.8, 1.3], [1.5, 1.3]]
-      - region: downstream
-        points: [[3.3, 0], [4.8, 0], [4.8, 1.3], [1.8, 1.3], [1.8, 1.0]]
+        points: [[1.5, 1.0], [1.8, 1.0], [1.8, 1.3], [1.5, 1.3], [1.5, 1.1]]
     boundaries:
-      - {name: inlet, from: [0, 1.0], to: [0, 1.1]}
-      - {name: back, from: [0, 0], to: [0, 1.0]}
-      - {name: back, from: [0, 1.1], to: [0, 1.3]}
-      - {name: floor, from: [0, 0], to: [4.8, 0]}
-      - {name: top, from: [0, 1.3], to: [4.8, 1.3]}
-      - {name: outlet, from: [4.8, 0], to: [4.8, 1.3]}
+      - {name: screen, from: [0, 0], to: [1.5, 1.0]}
+      - {name: inlet, from: [1.5, 1.0], to: [1.5, 1.1]}
+      - {name: back, from: [1.5, 1.1], to: [1.5, 1.3]}
+      - {name: floor, from: [0, 0], to: [3.3, 0]}
+      - {name: top, from: [1.5, 1.3], to: [1.8, 1.3]}
+      - {name: overflow, from: [1.8, 1.3], to: [1.8, 1.0]}
+      - {name: downstream, from: [1.8, 1.0], to: [3.3, 0]}
 
 time:
-  end: 300 s
+  end: 100 s
   dt_max: 0.02 s
 
 modules:
@@ -49,17 +57,18 @@ modules:
     plugin: fluid-levelset
     params:
       resistance: ergun
-      # a pool over the inlet, so that the discharge enters wet faces
-      initial: {boxes: [{min: [-1, 0.95], max: [0.3, 1.15]}]}
+      # a pool over the inlet, and the bottom of the dam wet
+      initial: {level: 0.2 m, boxes: [{min: [1.0, 0.9], max: [1.65, 1.12]}]}
       materials:
         - {region: dam, porosity: 0.4052, diameter: 35.04 mm}
-        - {region: screen, porosity: 0.3, diameter: 0.02 mm}
       boundaries:
         - {name: floor, type: slip}
+        - {name: screen, type: slip}
         - {name: back, type: slip}
-        - {name: inlet, type: discharge, value: 25.46 l/s, width: 1 m}
+        - {name: inlet, type: discharge, value: 25.46 l/s, width: 1 m, level: 1.12 m}
         - {name: top, type: pressure, value: 0 Pa}
-        - {name: outlet, type: pressure, value: 0 Pa}
+        - {name: overflow, type: pressure, level: 1.0 m}
+        - {name: downstream, type: pressure, level: 0 m}
 
 output:
   dir: out/dam-b1
@@ -67,6 +76,26 @@ output:
   fields: [water_velocity, water_pressure, water_level_set, porosity]
   probes:
     - name: floor
-      line: {from: [0, 0], to: [4.8, 0], n: 97}
+      line: {from: [0, 0], to: [3.3, 0], n: 67}
       fields: [water_pressure]
+      every: 1 s
+    - name: phreatic-x050
+      line: {from: [0.5, 0], to: [0.5, 0.33], n: 34}
+      fields: [water_level_set]
+      every: 1 s
+    - name: phreatic-x100
+      line: {from: [1.0, 0], to: [1.0, 0.66], n: 67}
+      fields: [water_level_set]
+      every: 1 s
+    - name: phreatic-x165
+      line: {from: [1.65, 0], to: [1.65, 1.3], n: 131}
+      fields: [water_level_set]
+      every: 1 s
+    - name: phreatic-x230
+      line: {from: [2.3, 0], to: [2.3, 0.66], n: 67}
+      fields: [water_level_set]
+      every: 1 s
+    - name: phreatic-x280
+      line: {from: [2.8, 0], to: [2.8, 0.33], n: 34}
+      fields: [water_level_set]
       every: 1 s

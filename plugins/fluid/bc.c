@@ -8,7 +8,11 @@
  * independently of the velocity condition of the same node.  A pressure
  * boundary with a `level` is a reservoir face: p = value + rho g (level -
  * y) below the level, p = value above it, and the reservoir's surface is
- * imposed on the level set there. */
+ * imposed on the level set there.  A velocity or discharge inlet with a
+ * `level` imposes the incoming stream's surface on the level set in the
+ * same way: without it an inlet node the water leaves dry (a falling
+ * sheet, a jet) takes no part in the flux, and less than the discharge
+ * enters. */
 #include "fluid.h"
 
 #include <math.h>
@@ -218,13 +222,15 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
       if ((pass == 1) != slip) continue;
       double u[FLUID_MAX_DIM], p = 0, level = NAN;
       const breach_snode *ln = breach_snode_get(entry, "level");
-      BREACH_CHECK(!ln || type == FLUID_BC_PRESSURE, f->ctx, BREACH_ERR_INPUT,
-                   "%s: %s: a level applies to pressure boundaries only",
+      BREACH_CHECK(!ln || type == FLUID_BC_PRESSURE ||
+                       type == FLUID_BC_VELOCITY || type == FLUID_BC_DISCHARGE,
+                   f->ctx, BREACH_ERR_INPUT, "%s: %s: a level applies to "
+                   "pressure, velocity and discharge boundaries only",
                    breach_snode_where(ln), f->name);
+      if (ln) BREACH_CALL(breach_snode_double(f->ctx, ln, "m", &level));
       if (type == FLUID_BC_PRESSURE) {
         const breach_snode *value = breach_snode_get(entry, "value");
         if (value) BREACH_CALL(breach_snode_double(f->ctx, value, "Pa", &p));
-        if (ln) BREACH_CALL(breach_snode_double(f->ctx, ln, "m", &level));
       } else if (!slip) {
         BREACH_CALL(entry_velocity(f, entry, type, tag, u));
       }
@@ -253,6 +259,15 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
           } else {
             f->node_bc[i] = FLUID_NODE_FIXED;
             for (int a = 0; a < d; a++) f->ufix[(size_t)i * (size_t)d + (size_t)a] = u[a];
+            /* an inlet with a level: the incoming stream's surface, so
+             * that the inlet's nodes below it stay wet and the whole
+             * discharge enters (bc: fluid_bc_level_set) */
+            if (ln) {
+              f->res_level[i] = level;
+              for (int a = 0; a < d; a++)
+                f->res_normal[(size_t)i * (size_t)d + (size_t)a] +=
+                    m->bface_area[b] * nrm[a];
+            }
           }
         }
       }

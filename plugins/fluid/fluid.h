@@ -86,7 +86,8 @@ struct fluid {
   double *pfix;            /* n */
   bool has_pfix;           /* some boundary gives the pressure */
   /* reservoir faces (pressure with a `level`): hydrostatic pressure below
-   * the level, and the reservoir's surface imposed on phi (bc.c) */
+   * the level, and the reservoir's surface imposed on phi (bc.c); inlets
+   * with a `level`: the incoming stream's surface imposed on phi */
   double *res_level;       /* n: [m] reservoir level, NAN: none */
   double *res_normal;      /* n * dim: outward normal (area-weighted sum) */
   bool pinned;             /* no pressure condition and no dry node:
@@ -177,9 +178,10 @@ double fluid_water_volume(const struct fluid *f, const double *phi);
  * condition (zero where continuity is enforced).  ustar is the predicted
  * velocity the pressure step corrected (docs/theory-fluid.md). */
 void fluid_boundary_flux(struct fluid *f, const double *ustar);
-/* Impose the reservoirs' surfaces on phi: phi = y - level where the water
- * enters through a reservoir face, and at most y - level elsewhere on it
- * (the face is wet below the level; above it a seepage face may form). */
+/* Impose the reservoirs' and inlets' surfaces on phi: phi = y - level
+ * where the water enters through a face with a level, and at most y -
+ * level elsewhere on it (the face is wet below the level; above it a
+ * seepage face may form). */
 void fluid_bc_level_set(const struct fluid *f, const double *u, double *phi);
 
 /* Shift phi by a constant so that the pore water volume is `target`. */

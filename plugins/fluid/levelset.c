@@ -30,8 +30,12 @@ static const struct breach_param fluid_params[] = {
    "list of {region, porosity [1], diameter [m]} per mesh region"},
   {"boundaries", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
    "list of {name: group, type: slip|noslip|wall_law|velocity|discharge|"
-   "pressure, value, width}; wall_law: slip with the smooth-wall log-law "
-   "shear stress; unlisted boundaries are free (zero traction)"},
+   "pressure, value, width, level}; wall_law: slip with the smooth-wall "
+   "log-law shear stress; level z [m]: on a pressure face p = value + rho g "
+   "(z - y) below z and the reservoir's surface imposed on the level set, "
+   "on a velocity or discharge inlet the incoming stream's surface (the "
+   "inlet's nodes below z wet); unlisted boundaries are free (zero "
+   "traction)"},
   {"initial", BREACH_PARAM_TREE, NULL, "{}", 0, 0, 0, NULL, 0,
    "initial water: {level: z} (water below the height z) and/or {boxes: "
    "[{min, max}, ...]}; empty: the whole mesh is water (no free surface)"},
