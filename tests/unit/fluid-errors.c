@@ -61,6 +61,10 @@ int main(void)
   T_ERR(ctx, run_scene(ctx, "diameter",
         "      materials: [{region: water, porosity: 0.4, diameter: -0.03}]\n"),
         BREACH_ERR_INPUT, "needs a positive diameter, got -0.03 m");
+  T_ERR(ctx, run_scene(ctx, "walllevel",
+        "      boundaries: [{name: walls, type: slip, level: 0.5 m}]\n"),
+        BREACH_ERR_INPUT, "walllevel.yaml:14:53: fluid-levelset: a level "
+        "applies to pressure, velocity and discharge boundaries only");
   T_ERR(ctx, run_scene(ctx, "level",
         "      initial: {level: -1 m}\n"),
         BREACH_ERR_INPUT, "initial water level -1 m is not above the lowest "

@@ -17,6 +17,7 @@ verify_tests += {
   'fluid-dupuit' : files('fluid-dupuit.c'),
   'fluid-ledger' : files('fluid-ledger.c'),
   'fluid-dam-a1' : files('fluid-dam-a1.c'),
+  'fluid-dam-b1' : files('fluid-dam-b1.c'),
 }
 
 # structure: constitutive laws
