@@ -5,7 +5,7 @@
 # and the phreatic line (the zero of water_level_set along verticals:
 # probes `phreatic-xNNN` at x = NNN/100 m; and the contour in the images).
 #
-#   build/breach run -f examples/dam-a1/scene.yaml          (1-2 min, 2 cores)
+#   build/breach run -f examples/dam-a1/scene.yaml          (1-2 min on 2 cores)
 #   build/breach plot out/dam-a1 --field water_pressure --contour water_level_set
 #   build/breach plot out/dam-a1 --probe floor --y water_pressure
 #
@@ -31,8 +31,10 @@
 # drains through its seepage face while the inlet keeps the reservoir up.
 # Steady (out = in within 1 %, the stored volume drifting by less than 1 %
 # of Q) after about 150 s at size 0.05 m; 0.1 m is steady after 80 s
-# (tests/verify/fluid-dam-a1.c).  For a finer run set size: 0.025 and end:
-# 300 s (some 8 times the wall time).
+# (tests/verify/fluid-dam-a1.c); 1.5 min of wall time at size 0.05 on 2
+# shared cores (35 s of CPU).  A finer mesh does not start from this state
+# yet: at size 0.025 the flooded dam's seepage face blows up within the
+# first 0.03 s (docs/theory-fluid.md, "Dams A1 and B1").
 breach: 1
 title: dam A, case A1 (seepage, rigid rockfill)
 
