@@ -1,15 +1,16 @@
 /* Dam B1 (thesis 4.3.4.2): seepage through the rockfill dam of
  * examples/dam-b1, whose upstream face is an impervious screen (a slip wall
  * of the mesh) and whose water enters at crest level (Ergun, Q = 25.46
- * l/s).  The whole discharge must enter through the inlet, the inlet's
- * nodes kept wet by its `level`, and the flow must reach a steady state:
+ * l/s).  The whole discharge must enter through the inlet (within 2 %),
+ * the inlet's nodes kept wet by its `level`, and the flow must reach a steady state:
  * out = in within 1 %, the stored volume drifting by less than 1 % of Q.
  *
  * The example scene is run as it is, with the end time shortened: it
  * starts with a pool over the inlet and the dam wet to 0.2 m and is steady
- * after about 40 s at its mesh size (0.05 m).  Without the inlet's level
- * the top inlet node went dry under the falling sheet and 20 % less water
- * entered than the discharge.  The thesis' measured heads are shown only
+ * after 40-80 s at its mesh size (0.05 m): later where part of the sheet
+ * runs over the crest and leaves through the overflow face.  Without the
+ * inlet's level the top inlet node went dry under the falling sheet and
+ * 20 % less water entered than the discharge.  The thesis' measured heads are shown only
  * in a figure: the bottom heads are printed, and must not rise from the
  * screen to the toe (the water ponds, level, behind the screen). */
 #include "fluid-ledger.h"
@@ -17,10 +18,13 @@
 #include <stdio.h>
 
 #define B1_Q 0.02546      /* [m^2/s] discharge (25.46 l/s over 1 m of flume) */
-#define B1_END 70.0       /* [s] end time: steady after about 40 s */
+#define B1_END 110.0      /* [s] end time: steady after 40-80 s */
 #define B1_WINDOW 30.0    /* [s] final window */
 #define B1_STEADY 0.01    /* [1] out = in, and the drift, within 1 % of Q */
-#define B1_INFLOW 0.01    /* [1] ledger inflow vs Q */
+#define B1_INFLOW 0.02    /* [1] ledger inflow vs Q: the slip walls next to
+                             the inlet let 0.4-0.9 % more in where their
+                             nodes are dry (docs/theory-fluid.md); the
+                             defect this guards, a dry inlet node, costs 20 % */
 #define B1_RHO_G 9810.0   /* [Pa/m] rho g of the scene's water */
 #define B1_FLOOR 1e-6     /* [m] height of the floor samples: inside the mesh */
 #define B1_STATIONS 6     /* floor stations below */
