@@ -117,6 +117,10 @@ int main(void)
         "      materials: [{region: water, porosity: 1, diameter: -0.03}]\n"),
         BREACH_ERR_INPUT, "diameter1.yaml:14:58: fluid-levelset: diameter "
         "must not be negative, got -0.03 m");
+  T_ERR1(ctx, run_scene(ctx, "walllevel",
+        "      boundaries: [{name: walls, type: slip, level: 0.5 m}]\n"),
+        BREACH_ERR_INPUT, "walllevel.yaml:14:53: fluid-levelset: a level "
+        "applies to pressure, velocity and discharge boundaries only");
   T_ERR1(ctx, run_scene(ctx, "level",
         "      initial: {level: -1 m}\n"),
         BREACH_ERR_INPUT, "level.yaml:14:24: fluid-levelset: initial water "
