@@ -35,8 +35,10 @@ static const struct breach_param pfem2_params[] = {
    "where the rockfill is at the start: {regions: [names], boxes: [{min, "
    "max}], polygons: [[[x, y], ...]]}; everything else is air"},
   {"boundaries", BREACH_PARAM_TREE, NULL, "[]", 0, 0, 0, NULL, 0,
-   "wall and pressure conditions: [{name: walls, type: slip|noslip}, {type: "
-   "pressure, point: [x, y], value: 0}]; at least one pressure"},
+   "wall, pressure and outflow conditions: [{name: walls, type: "
+   "slip|noslip}, {name: ends, type: outflow}, {type: pressure, point: "
+   "[x, y], value: 0}] (outflow: pressure given, tangential velocity "
+   "zero); at least one pressure"},
   {"dt_max", BREACH_PARAM_DOUBLE, "s", "0.01", 0, INFINITY,
    BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
    "largest step (the reference's fixed step)"},
