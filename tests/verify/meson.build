@@ -33,6 +33,7 @@ verify_tests += {
   'pfem2-failure' : files('pfem2-failure.c'),
   'pfem2-bingham' : files('pfem2-bingham.c'),
   'pfem2-repose' : files('pfem2-repose.c'),
+  'pfem2-incline' : files('pfem2-incline.c'),
 }
 
 # structure: pfem2, results independent of the thread count
