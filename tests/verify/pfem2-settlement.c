@@ -3,9 +3,10 @@
  * settle to is compared with phi.  The case's +-2 deg target is for the
  * finest of three meshes (tests/bench/pfem2-bench.c runs them) and is not
  * met: the slope stands 4 to 6 deg below phi on every mesh, in 2D and 3D
- * (docs/theory-pfem2.md), also when the collapse is made slow, so the
- * flowing surface layer of the discretisation, not the collapse's inertia,
- * is the cause; here the coarse mesh must come within SETTLE_TOL.  The
+ * (docs/theory-pfem2.md), also when the collapse is made slow, so inertia
+ * is not the cause, and a layer flowing in simple shear has the friction
+ * phi (verify/pfem2-incline), so the cut elements of its surface are not
+ * either; here the coarse mesh must come within SETTLE_TOL.  The
  * well-posed checks of the friction angle through slopes at rest are in
  * verify/pfem2-repose. */
 #include "pfem2-slope.h"
