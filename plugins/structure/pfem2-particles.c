@@ -25,6 +25,15 @@
 /* [1] shape-function weight below which a node counts as unseen by the
  * particles (weights are sums of barycentric values, O(1) per particle). */
 #define PROJECTION_MIN_WEIGHT 1e-12
+/* [1] half-width of the seeded level set's band in longest edges of the
+ * mesh: a node of a cut element lies within one edge of the interface and
+ * its patch reaches one edge further, so every particle the projection of
+ * such a node sees carries the unclipped (linear) distance, and a plane
+ * interface is projected exactly */
+#define PHASE_BAND_EDGES 2.0
+/* [1] smallest seeded |phase|: a seed point on the rockfill boundary keeps
+ * its side */
+#define PHASE_FLOOR 1e-9
 /* Lattice index stride through the seed points when refilling an element,
  * coprime to the lattice sizes (15, 20) so that the first points used are
  * spread over the element rather than along one edge. */
@@ -137,11 +146,16 @@ static bool in_polygon(const double *poly, size_t n, const double *x)
   return inside;
 }
 
+bool pfem2_in_rock_region(const struct pfem2 *s, breach_idx elem)
+{
+  for (size_t r = 0; r < s->n_rock_regions; r++)
+    if (s->mesh->elem_region[elem] == s->rock_tags[r]) return true;
+  return false;
+}
+
 bool pfem2_in_rock(const struct pfem2 *s, breach_idx elem, const double *x)
 {
-  if (elem >= 0)
-    for (size_t r = 0; r < s->n_rock_regions; r++)
-      if (s->mesh->elem_region[elem] == s->rock_tags[r]) return true;
+  if (elem >= 0 && pfem2_in_rock_region(s, elem)) return true;
   for (size_t k = 0; k < s->n_shapes; k++) {
     const struct pfem2_shape *sh = &s->shapes[k];
     if (sh->kind == PFEM2_SHAPE_POLYGON) {
@@ -154,6 +168,157 @@ bool pfem2_in_rock(const struct pfem2 *s, breach_idx elem, const double *x)
     if (in) return true;
   }
   return false;
+}
+
+/* Distance from x to the segment (2D) or triangle (3D) with vertices v. */
+static double face_distance(int dim, const double *const *v, const double *x)
+{
+  double best = INFINITY;
+  /* the edges (and their end points) */
+  for (int i = 0; i < dim; i++) {
+    const double *a = v[i], *b = v[(i + 1) % dim];
+    double ab[3], ax[3], ll = 0, t = 0, d2 = 0;
+    for (int k = 0; k < dim; k++) {
+      ab[k] = b[k] - a[k];
+      ax[k] = x[k] - a[k];
+      ll += ab[k] * ab[k];
+      t += ab[k] * ax[k];
+    }
+    t = ll > 0 ? fmin(fmax(t / ll, 0.0), 1.0) : 0.0;
+    for (int k = 0; k < dim; k++) d2 += (ax[k] - t * ab[k]) * (ax[k] - t * ab[k]);
+    best = fmin(best, sqrt(d2));
+    if (dim == 2) break; /* a segment has one edge */
+  }
+  if (dim == 3) {
+    /* the interior: the foot of the perpendicular, when inside */
+    double e1[3], e2[3], r[3];
+    for (int k = 0; k < 3; k++) {
+      e1[k] = v[1][k] - v[0][k];
+      e2[k] = v[2][k] - v[0][k];
+      r[k] = x[k] - v[0][k];
+    }
+    double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
+    for (int k = 0; k < 3; k++) {
+      a11 += e1[k] * e1[k];
+      a12 += e1[k] * e2[k];
+      a22 += e2[k] * e2[k];
+      b1 += e1[k] * r[k];
+      b2 += e2[k] * r[k];
+    }
+    double det = a11 * a22 - a12 * a12;
+    if (det > 0) {
+      double u = (a22 * b1 - a12 * b2) / det, w = (a11 * b2 - a12 * b1) / det;
+      if (u >= 0 && w >= 0 && u + w <= 1) {
+        double d2 = 0;
+        for (int k = 0; k < 3; k++) {
+          double q = r[k] - u * e1[k] - w * e2[k];
+          d2 += q * q;
+        }
+        best = fmin(best, sqrt(d2));
+      }
+    }
+  }
+  return best;
+}
+
+/* Signed distance from x to a box (negative inside). */
+static double box_distance(int dim, const double *lo, const double *hi,
+                           const double *x)
+{
+  double out = 0, in = -INFINITY;
+  for (int d = 0; d < dim; d++) {
+    double q = fabs(x[d] - 0.5 * (lo[d] + hi[d])) - 0.5 * (hi[d] - lo[d]);
+    out += q > 0 ? q * q : 0.0;
+    in = fmax(in, q);
+  }
+  return sqrt(out) + fmin(in, 0.0);
+}
+
+/* Signed distance from x to a polygon (negative inside). */
+static double polygon_distance(const double *poly, size_t n, const double *x)
+{
+  double best = INFINITY;
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double *v[2] = {poly + 2 * i, poly + 2 * j};
+    best = fmin(best, face_distance(2, v, x));
+  }
+  return in_polygon(poly, n, x) ? -best : best;
+}
+
+/* Distance of every node to the boundary of the rockfill regions (the
+ * faces between an element of a rockfill region and one of no rockfill
+ * region; 0 at their nodes), into d; INFINITY when there is none.  The
+ * cost is nodes times interface faces, once per run. */
+static int region_node_distance(const struct pfem2 *s, double *d)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, nv = s->nv;
+  for (breach_idx n = 0; n < m->n_nodes; n++) d[n] = INFINITY;
+  if (s->n_rock_regions == 0) return BREACH_OK;
+  size_t nf = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    breach_idx *faces = NULL;
+    if (pass == 1) {
+      if (nf == 0) return BREACH_OK;
+      faces = malloc(nf * (size_t)dim * sizeof *faces);
+      BREACH_CHECK(faces, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+                   s->env->name);
+    }
+    size_t q = 0;
+    for (breach_idx e = 0; e < m->n_elems; e++) {
+      if (!pfem2_in_rock_region(s, e)) continue;
+      for (int k = 0; k < nv; k++) {
+        breach_idx f = m->e2e[(size_t)e * (size_t)nv + (size_t)k];
+        if (f < 0 || pfem2_in_rock_region(s, f)) continue;
+        if (faces)
+          for (int j = 0, r = 0; j < nv; j++)
+            if (j != k) faces[q * (size_t)dim + (size_t)r++] = elem_nodes(m, e)[j];
+        q++;
+      }
+    }
+    nf = q;
+    if (!faces) continue;
+#pragma omp parallel for schedule(static)
+    for (breach_idx n = 0; n < m->n_nodes; n++) {
+      double best = INFINITY;
+      for (size_t f = 0; f < nf; f++) {
+        const double *v[3];
+        for (int j = 0; j < dim; j++) v[j] = node_x(m, faces[f * (size_t)dim + (size_t)j]);
+        best = fmin(best, face_distance(dim, v, node_x(m, n)));
+      }
+      d[n] = best;
+    }
+    free(faces);
+  }
+  return BREACH_OK;
+}
+
+/* Phase of the seed point x (lattice point j of element e): the signed
+ * distance to the rockfill (negative inside; the union of regions and
+ * shapes: the smallest of their distances; regions by the P1 interpolation
+ * of the nodal distances dn, exact where the region boundary is plane),
+ * divided by band and clipped to [-1, 1].  Its sign is the membership test
+ * of pfem2_in_rock, and a point on the boundary keeps PHASE_FLOOR of it. */
+static double seed_phase(const struct pfem2 *s, breach_idx e, int j,
+                         const double *x, const double *dn, double band)
+{
+  const bool rock = pfem2_in_rock(s, e, x);
+  double dist = INFINITY;
+  if (s->n_rock_regions > 0) {
+    const double *l = s->lattice + (size_t)j * (size_t)s->nv;
+    double r = 0;
+    for (int k = 0; k < s->nv; k++) r += l[k] * dn[elem_nodes(s->mesh, e)[k]];
+    dist = pfem2_in_rock_region(s, e) ? -r : r;
+  }
+  for (size_t k = 0; k < s->n_shapes; k++) {
+    const struct pfem2_shape *sh = &s->shapes[k];
+    dist = fmin(dist, sh->kind == PFEM2_SHAPE_POLYGON
+                          ? polygon_distance(sh->poly, sh->n_poly, x)
+                          : box_distance(s->dim, sh->lo, sh->hi, x));
+  }
+  double a = fmin(fabs(dist) / band, 1.0);
+  a = fmax(a, PHASE_FLOOR);
+  return rock ? -a : a;
 }
 
 static void lattice_point(const struct pfem2 *s, breach_idx e, int j, double *x)
@@ -176,13 +341,27 @@ int pfem2_particles_seed(struct pfem2 *s)
   BREACH_CALL(breach_fields_resize_particles(s->env->fields, n));
   pfem2_particles_view(s);
   const int dim = s->dim;
+  /* the band of the level set: the longest edge of the mesh times
+   * PHASE_BAND_EDGES */
+  double hmax = 0;
+  for (breach_idx e = 0; e < m->n_elems; e++)
+    for (int a = 0; a < s->nv; a++)
+      for (int b = a + 1; b < s->nv; b++) {
+        const double *xa = node_x(m, elem_nodes(m, e)[a]), *xb = node_x(m, elem_nodes(m, e)[b]);
+        double l2 = 0;
+        for (int d = 0; d < dim; d++) l2 += (xa[d] - xb[d]) * (xa[d] - xb[d]);
+        hmax = fmax(hmax, sqrt(l2));
+      }
+  const double band = PHASE_BAND_EDGES * hmax;
+  double *dn = s->node_h_scratch; /* free until the first volume correction */
+  BREACH_CALL(region_node_distance(s, dn));
 #pragma omp parallel for schedule(static)
   for (breach_idx e = 0; e < m->n_elems; e++)
     for (int j = 0; j < s->n_lattice; j++) {
       size_t i = (size_t)e * (size_t)s->n_lattice + (size_t)j;
       double *x = s->p.x + i * (size_t)dim;
       lattice_point(s, e, j, x);
-      s->p.phase[i] = pfem2_in_rock(s, e, x) ? -1.0 : 1.0;
+      s->p.phase[i] = seed_phase(s, e, j, x, dn, band);
       for (int d = 0; d < dim; d++) {
         s->p.v[i * (size_t)dim + (size_t)d] = 0;
         s->p.disp[i * (size_t)dim + (size_t)d] = 0;
@@ -203,15 +382,15 @@ void pfem2_interpolate(const struct pfem2 *s, breach_idx e, const double *l,
   double w[PFEM2_MAX_NV], sum = 0;
   bool any_rock = false, any_air = false;
   for (int k = 0; k < nv; k++) {
-    bool r = phase[c[k]] < 0;
-    any_rock = any_rock || r;
-    any_air = any_air || !r;
+    any_rock = any_rock || phase[c[k]] < 0;
+    any_air = any_air || phase[c[k]] > 0;
   }
   /* a rockfill particle in a cut element must not pick up the air's
-   * velocity: renormalise the shape functions over the rockfill nodes */
+   * velocity: renormalise the shape functions over the rockfill nodes
+   * (with those on the interface, phase 0) */
   bool renorm = rock && any_rock && any_air;
   for (int k = 0; k < nv; k++) {
-    w[k] = renorm && phase[c[k]] >= 0 ? 0.0 : fmax(l[k], 0.0);
+    w[k] = renorm && phase[c[k]] > 0 ? 0.0 : fmax(l[k], 0.0);
     sum += w[k];
   }
   if (!(sum > 0)) {
@@ -312,7 +491,9 @@ static void new_particle(const struct pfem2 *s, breach_idx e, const double *x,
       pfem2_bary(s->mesh, f, x0, l);
     }
   }
-  *ph = phase_at(s, f, l, phase) < 0 ? -1.0 : 1.0;
+  /* the level set itself, so that new particles keep it linear */
+  *ph = phase_at(s, f, l, phase);
+  if (*ph == 0.0) *ph = PHASE_FLOOR;
   pfem2_interpolate(s, f, l, u, phase, *ph < 0, v);
 }
 

@@ -171,10 +171,25 @@ void pfem2_cut_element(const struct breach_mesh *m, breach_idx e,
   double grad[PFEM2_MAX_NV * 3], ph[PFEM2_MAX_NV];
   const double V = pfem2_gradients(m, e, grad);
   int side[2][PFEM2_MAX_NV], ns[2] = {0, 0};
+  double big = 0;
   for (int k = 0; k < nv; k++) {
     ph[k] = phase[c[k]];
+    big = fmax(big, fabs(ph[k]));
     int sd = ph[k] < 0 ? PFEM2_ROCK : PFEM2_AIR;
     side[sd][ns[sd]++] = k;
+  }
+  /* a node whose |phase| is below CUT_MIN_FRACTION of the element's
+   * largest lies on the interface (every cut point would be within that
+   * fraction of it): when the other nodes are all of one phase the element
+   * is of that phase, not cut into a sliver whose enrichment is round-off
+   * (a plane interface through nodes, as the seeded level set gives) */
+  int strict[2] = {0, 0};
+  for (int k = 0; k < nv; k++)
+    if (fabs(ph[k]) > CUT_MIN_FRACTION * big) strict[ph[k] < 0 ? PFEM2_ROCK : PFEM2_AIR]++;
+  if (strict[PFEM2_ROCK] == 0 || strict[PFEM2_AIR] == 0) {
+    int sd = strict[PFEM2_ROCK] > 0 ? PFEM2_ROCK : PFEM2_AIR;
+    ns[sd] = nv;
+    ns[1 - sd] = 0;
   }
   cut->n = 0;
   cut->cut = ns[0] > 0 && ns[1] > 0;

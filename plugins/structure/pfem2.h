@@ -28,7 +28,7 @@ struct pfem2_particles {
   breach_idx n;
   double *x;                /* [m] n * dim */
   double *v;                /* [m/s] n * dim */
-  double *phase;            /* [1] -1 rockfill, +1 air */
+  double *phase;            /* [1] level set: < 0 rockfill, > 0 air */
   double *disp;             /* [m] n * dim, displacement since seeding */
   double *elem;             /* element index, stored as a double */
 };
@@ -174,6 +174,8 @@ void pfem2_particles_destroy(struct pfem2 *s);
 /* Seed every element with the lattice, phase from the scene's regions and
  * shapes, velocity 0. */
 int pfem2_particles_seed(struct pfem2 *s);
+/* Whether element elem belongs to one of the rockfill regions. */
+bool pfem2_in_rock_region(const struct pfem2 *s, breach_idx elem);
 /* Whether x lies in the scene's rockfill (regions by element, or shapes). */
 bool pfem2_in_rock(const struct pfem2 *s, breach_idx elem, const double *x);
 /* Move every particle along the streamlines of the nodal velocity u over dt
