@@ -221,26 +221,37 @@ static double face_distance(int dim, const double *const *v, const double *x)
   return best;
 }
 
-/* Signed distance from x to a box (negative inside). */
+/* Signed distance from x to a box (negative inside).  A side at or beyond
+ * the mesh's bounding box [bl, bh] is no interface (the rockfill meets
+ * the wall there), so the box extends past it. */
 static double box_distance(int dim, const double *lo, const double *hi,
+                           const double *bl, const double *bh,
                            const double *x)
 {
   double out = 0, in = -INFINITY;
   for (int d = 0; d < dim; d++) {
-    double q = fabs(x[d] - 0.5 * (lo[d] + hi[d])) - 0.5 * (hi[d] - lo[d]);
+    double q = -INFINITY;
+    if (lo[d] > bl[d]) q = fmax(q, lo[d] - x[d]);
+    if (hi[d] < bh[d]) q = fmax(q, x[d] - hi[d]);
     out += q > 0 ? q * q : 0.0;
     in = fmax(in, q);
   }
   return sqrt(out) + fmin(in, 0.0);
 }
 
-/* Signed distance from x to a polygon (negative inside). */
-static double polygon_distance(const double *poly, size_t n, const double *x)
+/* Signed distance from x to a polygon (negative inside); as for boxes, an
+ * edge on a side of the mesh's bounding box [bl, bh] is no interface. */
+static double polygon_distance(const double *poly, size_t n, const double *bl,
+                               const double *bh, const double *x)
 {
   double best = INFINITY;
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
     const double *v[2] = {poly + 2 * i, poly + 2 * j};
-    best = fmin(best, face_distance(2, v, x));
+    bool wall = false;
+    for (int d = 0; d < 2; d++)
+      wall = wall || (v[0][d] <= bl[d] && v[1][d] <= bl[d]) ||
+             (v[0][d] >= bh[d] && v[1][d] >= bh[d]);
+    if (!wall) best = fmin(best, face_distance(2, v, x));
   }
   return in_polygon(poly, n, x) ? -best : best;
 }
@@ -300,7 +311,8 @@ static int region_node_distance(const struct pfem2 *s, double *d)
  * divided by band and clipped to [-1, 1].  Its sign is the membership test
  * of pfem2_in_rock, and a point on the boundary keeps PHASE_FLOOR of it. */
 static double seed_phase(const struct pfem2 *s, breach_idx e, int j,
-                         const double *x, const double *dn, double band)
+                         const double *x, const double *dn, double band,
+                         const double *bl, const double *bh)
 {
   const bool rock = pfem2_in_rock(s, e, x);
   double dist = INFINITY;
@@ -313,8 +325,8 @@ static double seed_phase(const struct pfem2 *s, breach_idx e, int j,
   for (size_t k = 0; k < s->n_shapes; k++) {
     const struct pfem2_shape *sh = &s->shapes[k];
     dist = fmin(dist, sh->kind == PFEM2_SHAPE_POLYGON
-                          ? polygon_distance(sh->poly, sh->n_poly, x)
-                          : box_distance(s->dim, sh->lo, sh->hi, x));
+                          ? polygon_distance(sh->poly, sh->n_poly, bl, bh, x)
+                          : box_distance(s->dim, sh->lo, sh->hi, bl, bh, x));
   }
   double a = fmin(fabs(dist) / band, 1.0);
   a = fmax(a, PHASE_FLOOR);
@@ -353,6 +365,12 @@ int pfem2_particles_seed(struct pfem2 *s)
         hmax = fmax(hmax, sqrt(l2));
       }
   const double band = PHASE_BAND_EDGES * hmax;
+  double bl[3] = {INFINITY, INFINITY, INFINITY}, bh[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (breach_idx k = 0; k < m->n_nodes; k++)
+    for (int d = 0; d < dim; d++) {
+      bl[d] = fmin(bl[d], node_x(m, k)[d]);
+      bh[d] = fmax(bh[d], node_x(m, k)[d]);
+    }
   double *dn = s->node_h_scratch; /* free until the first volume correction */
   BREACH_CALL(region_node_distance(s, dn));
 #pragma omp parallel for schedule(static)
@@ -361,7 +379,7 @@ int pfem2_particles_seed(struct pfem2 *s)
       size_t i = (size_t)e * (size_t)s->n_lattice + (size_t)j;
       double *x = s->p.x + i * (size_t)dim;
       lattice_point(s, e, j, x);
-      s->p.phase[i] = seed_phase(s, e, j, x, dn, band);
+      s->p.phase[i] = seed_phase(s, e, j, x, dn, band, bl, bh);
       for (int d = 0; d < dim; d++) {
         s->p.v[i * (size_t)dim + (size_t)d] = 0;
         s->p.disp[i * (size_t)dim + (size_t)d] = 0;
