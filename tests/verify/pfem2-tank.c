@@ -2,7 +2,8 @@
  * rockfill (rho = 1490, phi = 30 deg, visco-rigid) under 0.5 m of air in a
  * closed 1 m wide tank with slip walls and p = 0 on the top.  Targets: the
  * bottom pressure rho g h = 14 617 Pa (plus the air column's 4.9 Pa) within
- * 0.5 %, no drift, rockfill at rest.  CI simulates 2 s instead of 10 s. */
+ * 0.5 %, no drift, rockfill at rest.  CI simulates 2 s (3D: 0.5 s) instead
+ * of 10 s; the 10 s runs are in docs/theory-pfem2.md. */
 #include "pfem2-test.h"
 
 #include <math.h>
@@ -18,7 +19,7 @@
 #define DRIFT_TOL 0.001     /* [1] relative change of the bottom pressure
                                over the second half of the run */
 /* [1] with the air band: its edge is an open boundary at p = 0 below the
- * tank's top, which the air column above does not load (measured 0.62 %) */
+ * tank's top, which the air column above does not load (measured 0.66 %) */
 #define BAND_PRESSURE_TOL 0.01
 /* [m/s] case 1: velocity at the rockfill nodes (the solved field; the
  * particles' FLIP velocities carry more noise, reported in the series) */
@@ -143,67 +144,104 @@ static void tank(breach_ctx *ctx)
 }
 
 /* The same tank in 3D (1 x 1 m floor, 0.25 m tetrahedra), over
- * TANK3D_END: the implicit step and the cut-element geometry in 3D. */
+ * TANK3D_END: the implicit step and the cut-element geometry in 3D.  Two
+ * meshes: the rockfill region's top on the nodes at 1 m, and the mesh's
+ * regions split at TANK3D_SPLIT with the rockfill a box up to 1 m, so that
+ * the interface crosses elements (cut into a tetrahedron and a prism, or
+ * two prisms). */
 #define TANK3D_END 0.5      /* [s] CI time */
-/* [1] 3D: measured 1.19 % high on this 0.25 m mesh, above the case's
- * 0.5 %; not yet explained (docs/theory-pfem2.md) */
-#define PRESSURE_TOL_3D 0.015
-static void tank_3d(breach_ctx *ctx)
+#define TANK3D_SPLIT 1.1    /* [m] no node layer at the rockfill surface */
+static const char scene3d_fmt[] =
+  "breach: 1\n"
+  "mesh:\n"
+  "  geometry:\n"
+  "    dim: 3\n"
+  "    size: 0.25\n"
+  "    boxes:\n"
+  "      - {region: rock, min: [0, 0, 0], max: [1, 1, %g]}\n"
+  "      - {region: air, min: [0, 0, %g], max: [1, 1, %g]}\n"
+  "    boundaries:\n"
+  "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
+  "      - {name: walls, plane: {point: [0, 0, 0], normal: [1, 0, 0]}}\n"
+  "      - {name: walls, plane: {point: [1, 0, 0], normal: [1, 0, 0]}}\n"
+  "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 1, 0]}}\n"
+  "      - {name: walls, plane: {point: [0, 1, 0], normal: [0, 1, 0]}}\n"
+  "      - {name: top, plane: {point: [0, 0, %g], normal: [0, 0, 1]}}\n"
+  "time: {end: %g, dt_max: 0.01}\n"
+  "modules:\n"
+  "  - name: pfem2\n"
+  "    plugin: pfem2\n"
+  "    params:\n"
+  "      gravity: [0, 0, %g]\n"
+  "      rockfill: %s\n"
+  "      constitutive: {law: visco-rigid, viscosity: 0.01, friction_deg: 30}\n"
+  "      boundaries:\n"
+  "        - {name: walls, type: slip}\n"
+  "        - {name: top, type: pressure}\n";
+
+struct tank3d {
+  long elems;
+  double wall, p, rock_speed;
+  int surface_nodes; /* nodes at the rockfill surface z = TANK_H */
+};
+
+static bool run_3d(breach_ctx *ctx, const char *name, double split,
+                   const char *rockfill, double end, struct tank3d *r)
 {
   char text[4096];
-  snprintf(text, sizeof text,
-    "breach: 1\n"
-    "mesh:\n"
-    "  geometry:\n"
-    "    dim: 3\n"
-    "    size: 0.25\n"
-    "    boxes:\n"
-    "      - {region: rock, min: [0, 0, 0], max: [1, 1, %g]}\n"
-    "      - {region: air, min: [0, 0, %g], max: [1, 1, %g]}\n"
-    "    boundaries:\n"
-    "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
-    "      - {name: walls, plane: {point: [0, 0, 0], normal: [1, 0, 0]}}\n"
-    "      - {name: walls, plane: {point: [1, 0, 0], normal: [1, 0, 0]}}\n"
-    "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 1, 0]}}\n"
-    "      - {name: walls, plane: {point: [0, 1, 0], normal: [0, 1, 0]}}\n"
-    "      - {name: top, plane: {point: [0, 0, %g], normal: [0, 0, 1]}}\n"
-    "time: {end: %g, dt_max: 0.01}\n"
-    "modules:\n"
-    "  - name: pfem2\n"
-    "    plugin: pfem2\n"
-    "    params:\n"
-    "      gravity: [0, 0, %g]\n"
-    "      rockfill: {regions: [rock]}\n"
-    "      constitutive: {law: visco-rigid, viscosity: 0.01, friction_deg: 30}\n"
-    "      boundaries:\n"
-    "        - {name: walls, type: slip}\n"
-    "        - {name: top, type: pressure}\n",
-    TANK_H, TANK_H, TANK_TOP, TANK_TOP, TANK3D_END, -TANK_G);
-  double wall = 0;
-  breach_run *run = pfem2_run(ctx, "tank-3d", text, &wall);
-  if (!run) return;
+  snprintf(text, sizeof text, scene3d_fmt, split, split, TANK_TOP, TANK_TOP,
+           end, -TANK_G, rockfill);
+  breach_run *run = pfem2_run(ctx, name, text, &r->wall);
+  if (!run) return false;
   const struct breach_mesh *m = run->mesh;
   const double *p = pfem2_field(run, "rock_pressure");
   const double *u = pfem2_field(run, "rock_velocity");
   const double *ph = pfem2_field(run, "rock_phase");
-  double sum = 0, rock_speed = 0;
+  double sum = 0;
   int n = 0;
+  r->rock_speed = 0;
+  r->surface_nodes = 0;
   for (breach_idx i = 0; i < m->n_nodes; i++) {
-    const double *v = u + 3 * i;
-    if (ph[i] < 0) rock_speed = fmax(rock_speed, sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
-    if (fabs(m->x[3 * i + 2]) > 1e-9) continue;
+    const double *v = u + 3 * i, z = m->x[3 * i + 2];
+    if (ph[i] < 0) r->rock_speed = fmax(r->rock_speed, sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    r->surface_nodes += fabs(z - TANK_H) < 1e-9;
+    if (fabs(z) > 1e-9) continue;
     sum += p[i];
     n++;
   }
-  const double exact = TANK_ROCK * TANK_G * TANK_H + TANK_AIR * TANK_G * (TANK_TOP - TANK_H);
-  double err = fabs(sum / n - exact) / exact;
-  printf("  still tank 3D, %ld tetrahedra, %g s simulated in %.2f s wall: "
-         "bottom pressure %.1f Pa (error %.3f %%), largest speed at rockfill "
-         "nodes %.2e m/s\n", (long)m->n_elems, TANK3D_END, wall, sum / n,
-         100 * err, rock_speed);
-  T_CHECK(err < PRESSURE_TOL_3D);
-  T_CHECK(rock_speed < ROCK_SPEED_TOL);
+  r->elems = (long)m->n_elems;
+  r->p = n ? sum / n : NAN;
   breach_run_destroy(&run);
+  return true;
+}
+
+static void tank_3d(breach_ctx *ctx)
+{
+  const double exact = TANK_ROCK * TANK_G * TANK_H + TANK_AIR * TANK_G * (TANK_TOP - TANK_H);
+  struct tank3d half, full, cut;
+  if (!run_3d(ctx, "tank-3d-half", TANK_H, "{regions: [rock]}", TANK3D_END / 2, &half) ||
+      !run_3d(ctx, "tank-3d", TANK_H, "{regions: [rock]}", TANK3D_END, &full) ||
+      !run_3d(ctx, "tank-3d-cut", TANK3D_SPLIT, "{boxes: [{min: [0, 0, 0], max: [1, 1, 1]}]}",
+              TANK3D_END, &cut))
+    return;
+  double err = fabs(full.p - exact) / exact, drift = fabs(full.p - half.p) / exact;
+  double err_cut = fabs(cut.p - exact) / exact;
+  printf("  still tank 3D, %ld tetrahedra, surface on %d nodes, %g s simulated "
+         "in %.2f s wall: bottom pressure %.3f Pa (exact %.3f, error %.1e %%), "
+         "drift over the second half %.1e %%, largest speed at rockfill nodes "
+         "%.2e m/s\n", full.elems, full.surface_nodes, TANK3D_END, full.wall,
+         full.p, exact, 100 * err, 100 * drift, full.rock_speed);
+  printf("  still tank 3D, surface inside elements: %ld tetrahedra, %d nodes on "
+         "the surface, %.2f s wall: bottom pressure %.3f Pa (error %.1e %%), "
+         "largest speed at rockfill nodes %.2e m/s\n", cut.elems,
+         cut.surface_nodes, cut.wall, cut.p, 100 * err_cut, cut.rock_speed);
+  T_CHECK(err < PRESSURE_TOL);
+  T_CHECK(drift < DRIFT_TOL);
+  T_CHECK(full.rock_speed < ROCK_SPEED_TOL);
+  T_CHECK(full.surface_nodes > 0);
+  T_CHECK(cut.surface_nodes == 0); /* the interface does cut elements */
+  T_CHECK(err_cut < PRESSURE_TOL);
+  T_CHECK(cut.rock_speed < ROCK_SPEED_TOL);
 }
 
 int main(void)
