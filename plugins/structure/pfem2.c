@@ -226,7 +226,9 @@ static int pfem2_create(void *state, const struct breach_env *env)
   BREACH_CALL(declare(env, "particle_velocity", BREACH_LOC_PARTICLE, -1, "m/s",
                       "particle velocity"));
   BREACH_CALL(declare(env, "particle_phase", BREACH_LOC_PARTICLE, 1, "1",
-                      "particle material: -1 rockfill, +1 air"));
+                      "particle material: a level set, < 0 rockfill, > 0 air (the "
+                      "signed distance at seeding over a band of two "
+                      "longest edges, clipped to [-1, 1])"));
   BREACH_CALL(declare(env, "particle_displacement", BREACH_LOC_PARTICLE, -1,
                       "m", "particle displacement since it was seeded"));
   BREACH_CALL(declare(env, "particle_element", BREACH_LOC_PARTICLE, 1, "1",
