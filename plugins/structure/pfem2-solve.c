@@ -55,6 +55,11 @@ static double det4(const double *r0, const double *r1, const double *r2,
 /* [1] a cut point closer to a node than this fraction of its edge is moved
  * to this distance, so that no sub-simplex degenerates. */
 #define CUT_MIN_FRACTION 1e-3
+/* [1] a node whose |phase| is below this fraction of its element's
+ * largest lies on the interface: round-off of the least-squares projection
+ * (data of order one, pivots down to LS_MIN_PIVOT = 1e-6, so ~1e-10) of a
+ * level set that vanishes at the node */
+#define INTERFACE_NODE_FRACTION 1e-9
 /* [1] sub-simplices smaller than this fraction of the element carry no
  * integral (their barycentric matrix is singular to rounding). */
 #define SUB_MIN_VOLUME 1e-12
@@ -178,14 +183,14 @@ void pfem2_cut_element(const struct breach_mesh *m, breach_idx e,
     int sd = ph[k] < 0 ? PFEM2_ROCK : PFEM2_AIR;
     side[sd][ns[sd]++] = k;
   }
-  /* a node whose |phase| is below CUT_MIN_FRACTION of the element's
-   * largest lies on the interface (every cut point would be within that
-   * fraction of it): when the other nodes are all of one phase the element
-   * is of that phase, not cut into a sliver whose enrichment is round-off
-   * (a plane interface through nodes, as the seeded level set gives) */
+  /* a node on the interface (a plane interface through nodes, as the
+   * seeded level set of a region gives): when the other nodes are all of
+   * one phase the element is of that phase, not cut into a sliver whose
+   * cut points CUT_MIN_FRACTION moves off the zero of the phase, so that
+   * its enrichment is inconsistent (the still tank's first step diverged) */
   int strict[2] = {0, 0};
   for (int k = 0; k < nv; k++)
-    if (fabs(ph[k]) > CUT_MIN_FRACTION * big) strict[ph[k] < 0 ? PFEM2_ROCK : PFEM2_AIR]++;
+    if (fabs(ph[k]) > INTERFACE_NODE_FRACTION * big) strict[ph[k] < 0 ? PFEM2_ROCK : PFEM2_AIR]++;
   if (strict[PFEM2_ROCK] == 0 || strict[PFEM2_AIR] == 0) {
     int sd = strict[PFEM2_ROCK] > 0 ? PFEM2_ROCK : PFEM2_AIR;
     ns[sd] = nv;
