@@ -18,8 +18,8 @@
 #define PRESSURE_TOL 0.005  /* [1] case 1 */
 #define DRIFT_TOL 0.001     /* [1] relative change of the bottom pressure
                                over the second half of the run */
-/* [1] with the air band: its edge is an open boundary at p = 0 below the
- * tank's top, which the air column above does not load (measured 0.66 %) */
+/* [1] with the air band: its open edge (p = 0, below the tank's top) lets
+ * the air leave and drag surface rockfill out (measured 0.70 % low) */
 #define BAND_PRESSURE_TOL 0.01
 /* [m/s] case 1: velocity at the rockfill nodes (the solved field; the
  * particles' FLIP velocities carry more noise, reported in the series) */
