@@ -176,6 +176,60 @@ static inline void dambreak_scene(const struct db_case *c, char *text,
   snprintf(name, name_size, "dambreak-%g-%s-%lx", c->res, c->floor, hash);
 }
 
+/* Figures of a computed front against Martin & Moyce: the least-squares
+ * speed dZ/dT over DB_FIT_LO <= T <= DB_FIT_HI (from `fitted` samples) and
+ * the RMS relative error of Z after the best shift in T (against
+ * `measured` points of the window). */
+struct front_figures { double speed, rms, shift; int fitted, measured; };
+
+#define DB_FIT_LO 1.43     /* [1] window of the fit, VALIDATION.md case 9 */
+#define DB_FIT_HI 3.33
+#define DB_SHIFT_MAX 1.0   /* [1] shifts in T tried, both ways */
+#define DB_SHIFT_STEP 0.005
+#define DB_SHIFT_MIN_POINTS 5 /* measured points a shift must keep */
+
+static inline void front_measure(const struct front *fr,
+                                 struct front_figures *ff)
+{
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int np = 0;
+  for (int k = 0; k < fr->n; k++) {
+    if (fr->T[k] < DB_FIT_LO || fr->T[k] > DB_FIT_HI) continue;
+    sx += fr->T[k];
+    sy += fr->Z[k];
+    sxx += fr->T[k] * fr->T[k];
+    sxy += fr->T[k] * fr->Z[k];
+    np++;
+  }
+  ff->fitted = np;
+  ff->speed = np > 2 ? (np * sxy - sx * sy) / (np * sxx - sx * sx) : NAN;
+  FILE *fp = fopen(t_data("martin-moyce-1952-n2-2.csv"), "r");
+  double mT[64], mZ[64];
+  int nm = 0;
+  char line[256];
+  while (fp && fgets(line, sizeof line, fp) && nm < 64)
+    if (sscanf(line, "%lf,%lf", &mT[nm], &mZ[nm]) == 2) nm++;
+  if (fp) fclose(fp);
+  ff->measured = nm;
+  ff->rms = INFINITY;
+  ff->shift = 0;
+  for (double s = -DB_SHIFT_MAX; s <= DB_SHIFT_MAX; s += DB_SHIFT_STEP) {
+    double sum = 0;
+    int cnt = 0;
+    for (int k = 0; k < nm; k++) {
+      if (mT[k] < DB_FIT_LO || mT[k] > DB_FIT_HI) continue;
+      double z = front_at(fr, mT[k] + s);
+      if (isnan(z)) continue;
+      sum += (z - mZ[k]) * (z - mZ[k]) / (mZ[k] * mZ[k]);
+      cnt++;
+    }
+    if (cnt >= DB_SHIFT_MIN_POINTS && sqrt(sum / cnt) < ff->rms) {
+      ff->rms = sqrt(sum / cnt);
+      ff->shift = s;
+    }
+  }
+}
+
 /* Run the dam break variant c. */
 static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
                                 struct db_result *r)
@@ -190,49 +244,13 @@ static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
   const char *dir = run->output_dir;
   struct front fr;
   read_front(dir, 2, &fr);
-  /* least-squares front speed over 1.43 <= T <= 3.33 */
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int np = 0;
-  for (int k = 0; k < fr.n; k++) {
-    if (fr.T[k] < 1.43 || fr.T[k] > 3.33) continue;
-    sx += fr.T[k];
-    sy += fr.Z[k];
-    sxx += fr.T[k] * fr.T[k];
-    sxy += fr.T[k] * fr.Z[k];
-    np++;
-  }
-  double speed = np > 2 ? (np * sxy - sx * sy) / (np * sxx - sx * sx) : NAN;
-  /* RMS relative error against the measurements after the best shift */
-  FILE *fp = fopen(t_data("martin-moyce-1952-n2-2.csv"), "r");
-  double mT[64], mZ[64];
-  int nm = 0;
-  char line[256];
-  while (fp && fgets(line, sizeof line, fp) && nm < 64)
-    if (sscanf(line, "%lf,%lf", &mT[nm], &mZ[nm]) == 2) nm++;
-  if (fp) fclose(fp);
-  double best = INFINITY, best_shift = 0;
-  for (double s = -1.0; s <= 1.0; s += 0.005) {
-    double sum = 0;
-    int cnt = 0;
-    for (int k = 0; k < nm; k++) {
-      if (mT[k] < 1.43 || mT[k] > 3.33) continue;
-      double z = front_at(&fr, mT[k] + s);
-      if (isnan(z)) continue;
-      sum += (z - mZ[k]) * (z - mZ[k]) / (mZ[k] * mZ[k]);
-      cnt++;
-    }
-    if (cnt < 5) continue;
-    double rms = sqrt(sum / cnt);
-    if (rms < best) {
-      best = rms;
-      best_shift = s;
-    }
-  }
+  struct front_figures ff;
+  front_measure(&fr, &ff);
   double v0, v1;
   read_volume(dir, &v0, &v1);
-  r->speed = speed;
-  r->rms = best;
-  r->shift = best_shift;
+  r->speed = ff.speed;
+  r->rms = ff.rms;
+  r->shift = ff.shift;
   r->dv = fabs(v1 - v0) / v0;
   r->z3 = front_at(&fr, 3.0);
   r->elems = (long)run->mesh->n_elems;
@@ -240,7 +258,7 @@ static inline void dambreak_run(breach_ctx *ctx, const struct db_case *c,
   r->steps = run->clock.steps;
   r->t_mom = breach_timer_total(breach_timer_get(ctx, "fluid/momentum"));
   r->t_pres = breach_timer_total(breach_timer_get(ctx, "fluid/pressure"));
-  r->ok = nm > 10 && fr.n > 20;
+  r->ok = ff.measured > 10 && fr.n > 20;
   breach_run_destroy(&run);
 }
 

@@ -67,41 +67,9 @@ int main(void)
   }
   struct front fr;
   read_front(run->output_dir, 3, &fr);
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int np = 0;
-  for (int k = 0; k < fr.n; k++) {
-    if (fr.T[k] < 1.43 || fr.T[k] > 3.33) continue;
-    sx += fr.T[k];
-    sy += fr.Z[k];
-    sxx += fr.T[k] * fr.T[k];
-    sxy += fr.T[k] * fr.Z[k];
-    np++;
-  }
-  const double speed = np > 2 ? (np * sxy - sx * sy) / (np * sxx - sx * sx) : NAN;
-  /* RMS relative error against the measurements after the best shift */
-  FILE *fp = fopen(t_data("martin-moyce-1952-n2-2.csv"), "r");
-  double mT[64], mZ[64];
-  int nm = 0;
-  char line[256];
-  while (fp && fgets(line, sizeof line, fp) && nm < 64)
-    if (sscanf(line, "%lf,%lf", &mT[nm], &mZ[nm]) == 2) nm++;
-  if (fp) fclose(fp);
-  double rms = INFINITY, shift = 0;
-  for (double s = -1.0; s <= 1.0; s += 0.005) {
-    double sum = 0;
-    int cnt = 0;
-    for (int k = 0; k < nm; k++) {
-      if (mT[k] < 1.43 || mT[k] > 3.33) continue;
-      double z = front_at(&fr, mT[k] + s);
-      if (isnan(z)) continue;
-      sum += (z - mZ[k]) * (z - mZ[k]) / (mZ[k] * mZ[k]);
-      cnt++;
-    }
-    if (cnt >= 5 && sqrt(sum / cnt) < rms) {
-      rms = sqrt(sum / cnt);
-      shift = s;
-    }
-  }
+  struct front_figures ff;
+  front_measure(&fr, &ff);
+  const double speed = ff.speed, rms = ff.rms, shift = ff.shift;
   double v0, v1;
   read_volume(run->output_dir, &v0, &v1);
   const double dv = fabs(v1 - v0) / v0, err = (speed - DB_SPEED) / DB_SPEED;
@@ -113,7 +81,7 @@ int main(void)
          "wall-law floor at a/12: -1.2 %%), shifted RMS error %.2f %% (shift %.3f in T), "
          "volume change %.3f %%\n", speed, DB_SPEED, 100 * err, 100 * DB_SPEED_TOL, 100 * rms,
          shift, 100 * dv);
-  T_CHECK(np > 10 && nm > 10);
+  T_CHECK(ff.fitted > 10 && ff.measured > 10);
   T_CHECK(fabs(err) < DB_SPEED_TOL);
   T_CHECK(rms < DB_RMS_TOL);
   T_CHECK(dv < DB_VOLUME_TOL);
