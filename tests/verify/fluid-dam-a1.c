@@ -55,18 +55,6 @@
 #define A1_BISECT 60      /* bisection steps of H (2^-60 of the bracket) */
 #define A1_BYTES 16384    /* the scene's text */
 
-/* Replace the first `from` in text by `to`; 0 if absent. */
-static int replace(char *text, size_t size, const char *from, const char *to)
-{
-  char *at = strstr(text, from);
-  if (!at) return 0;
-  size_t lf = strlen(from), lt = strlen(to), rest = strlen(at + lf);
-  if (strlen(text) - lf + lt + 1 > size) return 0;
-  memmove(at + lt, at + lf, rest + 1);
-  memcpy(at, to, lt);
-  return 1;
-}
-
 /* [m] seepage length that carries q at upstream depth H
  * (Dupuit-Forchheimer with Ergun's law, see the file's comment). */
 static double dupuit_length(double H, double q)
@@ -140,8 +128,8 @@ int main(void)
   text[len] = 0;
   char end[64];
   snprintf(end, sizeof end, "end: %g s", A1_END);
-  T_CHECK(replace(text, sizeof text, "size: 0.05", A1_SIZE));
-  T_CHECK(replace(text, sizeof text, "end: 200 s", end));
+  T_CHECK(fluid_text_replace(text, sizeof text, "size: 0.05", A1_SIZE));
+  T_CHECK(fluid_text_replace(text, sizeof text, "end: 200 s", end));
   breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-a1", text);
   if (run) {
     const double rg = A1_RHO * A1_G;

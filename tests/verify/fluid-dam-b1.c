@@ -32,18 +32,6 @@
                              may rise this much between stations */
 #define B1_BYTES 16384    /* the scene's text */
 
-/* Replace the first `from` in text by `to`; 0 if absent. */
-static int replace(char *text, size_t size, const char *from, const char *to)
-{
-  char *at = strstr(text, from);
-  if (!at) return 0;
-  size_t lf = strlen(from), lt = strlen(to), rest = strlen(at + lf);
-  if (strlen(text) - lf + lt + 1 > size) return 0;
-  memmove(at + lt, at + lf, rest + 1);
-  memcpy(at, to, lt);
-  return 1;
-}
-
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
@@ -55,7 +43,7 @@ int main(void)
   text[len] = 0;
   char end[64];
   snprintf(end, sizeof end, "end: %g s", B1_END);
-  T_CHECK(replace(text, sizeof text, "end: 100 s", end));
+  T_CHECK(fluid_text_replace(text, sizeof text, "end: 100 s", end));
   breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-b1", text);
   if (run) {
     double in, out, ds;

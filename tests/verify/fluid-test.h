@@ -40,4 +40,18 @@ static inline double fluid_sample(breach_run *run, const char *name, int c,
   return s;
 }
 
+/* Replace the first `from` in text (size bytes) by `to`, to change one
+ * setting of an example scene; 0 if absent or if the result does not fit. */
+static inline int fluid_text_replace(char *text, size_t size, const char *from,
+                                     const char *to)
+{
+  char *at = strstr(text, from);
+  if (!at) return 0;
+  size_t lf = strlen(from), lt = strlen(to), rest = strlen(at + lf);
+  if (strlen(text) - lf + lt + 1 > size) return 0;
+  memmove(at + lt, at + lf, rest + 1);
+  memcpy(at, to, lt);
+  return 1;
+}
+
 #endif
