@@ -121,15 +121,8 @@ int main(void)
 {
   breach_ctx *ctx = t_ctx();
   static char text[A1_BYTES];
-  FILE *fp = fopen(t_source("examples/dam-a1/scene.yaml"), "r");
-  T_CHECK(fp != NULL);
-  size_t len = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
-  if (fp) fclose(fp);
-  text[len] = 0;
-  char end[64];
-  snprintf(end, sizeof end, "end: %g s", A1_END);
-  T_CHECK(fluid_text_replace(text, sizeof text, "size: 0.05", A1_SIZE));
-  T_CHECK(fluid_text_replace(text, sizeof text, "end: 200 s", end));
+  if (fluid_example_scene("dam-a1", "end: 200 s", A1_END, text, sizeof text))
+    T_CHECK(fluid_text_replace(text, sizeof text, "size: 0.05", A1_SIZE));
   breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-a1", text);
   if (run) {
     const double rg = A1_RHO * A1_G;

@@ -36,14 +36,7 @@ int main(void)
 {
   breach_ctx *ctx = t_ctx();
   static char text[B1_BYTES];
-  FILE *fp = fopen(t_source("examples/dam-b1/scene.yaml"), "r");
-  T_CHECK(fp != NULL);
-  size_t len = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
-  if (fp) fclose(fp);
-  text[len] = 0;
-  char end[64];
-  snprintf(end, sizeof end, "end: %g s", B1_END);
-  T_CHECK(fluid_text_replace(text, sizeof text, "end: 100 s", end));
+  fluid_example_scene("dam-b1", "end: 100 s", B1_END, text, sizeof text);
   breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-b1", text);
   if (run) {
     double in, out, ds;

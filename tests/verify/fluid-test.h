@@ -7,6 +7,7 @@
 #include "run.h"
 #include "test.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -52,6 +53,28 @@ static inline int fluid_text_replace(char *text, size_t size, const char *from,
   memmove(at + lt, at + lf, rest + 1);
   memcpy(at, to, lt);
   return 1;
+}
+
+/* The scene of examples/<name>/scene.yaml into text (size bytes), with its
+ * end time set to `end` [s] in place of the scene's `old_end` text (e.g.
+ * "end: 200 s"); 0 (recorded as a failure) when the file cannot be read,
+ * does not fit or has no such end. */
+static inline int fluid_example_scene(const char *name, const char *old_end,
+                                      double end, char *text, size_t size)
+{
+  char path[256], now[64];
+  snprintf(path, sizeof path, "examples/%s/scene.yaml", name);
+  FILE *fp = fopen(t_source(path), "r");
+  T_CHECK(fp != NULL);
+  if (!fp) return 0;
+  size_t len = fread(text, 1, size - 1, fp);
+  T_CHECK(feof(fp));
+  fclose(fp);
+  text[len] = 0;
+  snprintf(now, sizeof now, "end: %g s", end);
+  int ok = fluid_text_replace(text, size, old_end, now);
+  T_CHECK(ok);
+  return ok;
 }
 
 #endif
