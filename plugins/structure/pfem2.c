@@ -60,8 +60,10 @@ static const struct breach_param pfem2_params[] = {
    "point (0: relaxed Picard only); 2 cuts the iterations per step at "
    "tolerance 1e-3 by a third but can fail the first step of a run from "
    "rest (docs/theory-pfem2.md)"},
-  {"max_iterations", BREACH_PARAM_INT, NULL, "20", 1, 1000, 0, NULL, 0,
-   "nonlinear iterations per step before the step is retried smaller"},
+  {"max_iterations", BREACH_PARAM_INT, NULL, "50", 1, 1000, 0, NULL, 0,
+   "nonlinear iterations per step before the step is retried smaller; the "
+   "first step from rest of a steep face needs 21 to 25 (phi >= 40 deg, "
+   "0.05 m settlement mesh), and a smaller step does not help it"},
   {"max_failures", BREACH_PARAM_INT, NULL, "4", 1, 100, 0, NULL, 0,
    "consecutive unconverged attempts of one step before the run stops"},
   {"pic", BREACH_PARAM_DOUBLE, "1", "0.05", 0, 1, 0, NULL, 0,
@@ -279,7 +281,7 @@ static int pfem2_init(void *state, double t0)
   snprintf(name, sizeof name, "%s", s->env->name);
   BREACH_CALL(breach_series_open(s->env->output, name, "t,dt,iterations,change,"
                                  "particles,rock_volume,max_rock_speed,"
-                                 "solved_share,advance", &s->series));
+                                 "solved_share,advance,rock_particles", &s->series));
   const char *phases[] = {"convect", "project", "assemble", "solve", "update"};
   breach_timer **timers[] = {&s->t_convect, &s->t_project, &s->t_assemble,
                              &s->t_solve, &s->t_update};
@@ -415,8 +417,10 @@ static int pfem2_accept(void *state, double t)
   s->failures = 0;
   s->steps++;
   double vmax = 0;
+  breach_idx rock = 0;
   for (breach_idx i = 0; i < s->p.n; i++) {
     if (s->p.phase[i] >= 0) continue;
+    rock++;
     double sp = 0;
     for (int d = 0; d < s->dim; d++) {
       double v = s->p.v[(size_t)i * (size_t)s->dim + (size_t)d];
@@ -427,7 +431,7 @@ static int pfem2_accept(void *state, double t)
   s->solved_sum += s->solved_share;
   const double row[] = {t, s->last_dt, (double)s->iterations, s->change,
                         (double)s->p.n, s->rock_volume, vmax, s->solved_share,
-                        failure_advance(s)};
+                        failure_advance(s), (double)rock};
   return breach_series_row(s->series, row);
 }
 
