@@ -7,7 +7,7 @@
  * Reynolds number below 1 once the face has fallen), and the stability of
  * slopes built at rest at phi -+ 2 deg and at the criterion's static limit
  * phi_MC = asin(tan phi) -+ 2 deg (docs/theory-pfem2.md, "Static
- * slopes"). */
+ * slopes").  `breach bench pfem2 case DIM H PHI` runs one settlement row. */
 #include "../verify/pfem2-slope.h"
 
 #define BENCH_END 2.0       /* [s] the collapse is over after about 1 s */
@@ -53,16 +53,28 @@ static void row(breach_ctx *ctx, int dim, double h, double phi)
   fflush(stdout);
 }
 
-int main(void)
+static void row_header(void)
+{
+  printf("%4s %6s %6s %9s %10s %7s %10s %8s %8s %8s %12s %9s\n", "dim",
+         "h [m]", "phi", "elements", "particles", "steps", "wall [s]",
+         "it/step", "angle", "error", "ms/it/1k el", "volume %");
+}
+
+int main(int argc, char **argv)
 {
   breach_ctx *ctx = t_ctx();
+  /* one case: bench pfem2 case DIM H PHI */
+  if (argc == 5 && !strcmp(argv[1], "case")) {
+    row_header();
+    row(ctx, atoi(argv[2]), atof(argv[3]), atof(argv[4]));
+    breach_ctx_destroy(&ctx);
+    return t_done("bench-pfem2");
+  }
   const double sizes[] = {0.10, 0.05, 0.02};
   const double phis[] = {30.0, 35.0, 40.0, 45.0, 47.0};
   printf("settlement, %g s simulated, slope fitted between %g and %g of the "
          "height\n", BENCH_END, SLOPE_FIT_LO, SLOPE_FIT_HI);
-  printf("%4s %6s %6s %9s %10s %7s %10s %8s %8s %8s %12s %9s\n", "dim",
-         "h [m]", "phi", "elements", "particles", "steps", "wall [s]",
-         "it/step", "angle", "error", "ms/it/1k el", "volume %");
+  row_header();
   for (int k = 0; k < 3; k++)
     for (int j = 0; j < 5; j++) row(ctx, 2, sizes[k], phis[j]);
   for (int j = 0; j < 5; j++) row(ctx, 3, BENCH_H_3D, phis[j]);
