@@ -39,19 +39,25 @@ struct slope_result {
 };
 
 /* Surface height of the rockfill per column of width dx from the
- * particles, in cells of dx x dx/2: the top of the highest cell at least
- * half of whose particles are rockfill, less the air share of that cell,
- * plus the rockfill share of the cell above (so that stray rockfill
- * particles in the air do not count, and neither does air the collapsing
- * face trapped on the floor, which the stacking from the floor used to
- * take for the surface).  A least-squares line through the columns between SLOPE_FIT_LO
- * and SLOPE_FIT_HI of the highest column gives the angle [deg]. */
+ * particles, in cells of dx x dx/2 (across the whole slab in 3D).  A cell
+ * is rockfill when at least half of its particles are; the settled body is
+ * the largest set of rockfill cells connected through their sides, so
+ * that rockfill particles the air carried off (in 3D a few cells of them
+ * over the toe) and air trapped on the floor under the collapsing face
+ * (which stacking from the floor took for the surface) do not count.  A
+ * column's height is the top of its highest cell of that body, less the
+ * air share of that cell, plus the rockfill share of the cell above.  A
+ * least-squares line through the columns between SLOPE_FIT_LO and
+ * SLOPE_FIT_HI of the highest column gives the angle [deg]. */
 static double slope_angle(breach_run *run, int dim, double dx)
 {
   const double dz = 0.5 * dx;
   const int ncol = (int)ceil(SLOPE_BOX_W / dx), nrow = (int)ceil(SLOPE_BOX_H / dz);
-  int *rock = calloc((size_t)(ncol * nrow), sizeof *rock);
-  int *all = calloc((size_t)(ncol * nrow), sizeof *all);
+  const int ncell = ncol * nrow;
+  int *rock = calloc((size_t)ncell, sizeof *rock);
+  int *all = calloc((size_t)ncell, sizeof *all);
+  int *label = calloc((size_t)ncell, sizeof *label);
+  int *stack = calloc((size_t)ncell, sizeof *stack);
   double *top = calloc((size_t)ncol, sizeof *top);
   breach_idx n = breach_fields_particle_count(run->fields);
   const double *x = pfem2_field(run, "particle_position");
@@ -63,19 +69,41 @@ static double slope_angle(breach_run *run, int dim, double dx)
     all[r * ncol + c]++;
     rock[r * ncol + c] += ph[i] < 0;
   }
+#define SLOPE_ROCK_CELL(k) (all[k] && 2 * rock[k] >= all[k])
+  /* connected bodies by flood fill; label 0: not rockfill */
+  int n_labels = 0, best = 0, best_size = 0;
+  for (int k0 = 0; k0 < ncell; k0++) {
+    if (label[k0] || !SLOPE_ROCK_CELL(k0)) continue;
+    int size = 0, sp = 0;
+    label[k0] = ++n_labels;
+    stack[sp++] = k0;
+    while (sp) {
+      int k = stack[--sp], c = k % ncol, r = k / ncol;
+      size++;
+      const int nb[4] = {c > 0 ? k - 1 : -1, c < ncol - 1 ? k + 1 : -1,
+                         r > 0 ? k - ncol : -1, r < nrow - 1 ? k + ncol : -1};
+      for (int j = 0; j < 4; j++)
+        if (nb[j] >= 0 && !label[nb[j]] && SLOPE_ROCK_CELL(nb[j])) {
+          label[nb[j]] = n_labels;
+          stack[sp++] = nb[j];
+        }
+    }
+    if (size > best_size) {
+      best_size = size;
+      best = n_labels;
+    }
+  }
+#undef SLOPE_ROCK_CELL
   double hmax = 0;
   for (int c = 0; c < ncol; c++) {
     int r_top = -1;
+    for (int r = 0; r < nrow; r++)
+      if (label[r * ncol + c] == best && best) r_top = r;
     double f_top = 0;
-    for (int r = 0; r < nrow; r++) {
-      int a = all[r * ncol + c];
-      double f = a ? (double)rock[r * ncol + c] / a : 0.0;
-      if (f >= 0.5) {
-        r_top = r;
-        f_top = f;
-      } else if (r == r_top + 1) {
-        f_top += f;
-      }
+    if (r_top >= 0) {
+      int k = r_top * ncol + c, a = k + ncol;
+      f_top = (double)rock[k] / all[k];
+      if (r_top + 1 < nrow && all[a]) f_top += (double)rock[a] / all[a];
     }
     top[c] = r_top < 0 ? 0.0 : (r_top + f_top) * dz;
     hmax = fmax(hmax, top[c]);
@@ -93,6 +121,8 @@ static double slope_angle(breach_run *run, int dim, double dx)
   }
   free(rock);
   free(all);
+  free(label);
+  free(stack);
   free(top);
   if (k < 2) return NAN;
   double slope = (k * sxy - sx * sy) / (k * sxx - sx * sx);
