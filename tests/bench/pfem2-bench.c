@@ -7,7 +7,9 @@
  * Reynolds number below 1 once the face has fallen), and the stability of
  * slopes built at rest at phi -+ 2 deg and at the criterion's static limit
  * phi_MC = asin(tan phi) -+ 2 deg (docs/theory-pfem2.md, "Static
- * slopes").  `breach bench pfem2 case DIM H PHI` runs one settlement row. */
+ * slopes").  `breach bench pfem2 case DIM H PHI [T_END [MU_S]]` runs one
+ * settlement row (T_END [s], default BENCH_END; MU_S [Pa s], default
+ * SLOPE_MU_S). */
 #include "../verify/pfem2-slope.h"
 
 #define BENCH_END 2.0       /* [s] the collapse is over after about 1 s */
@@ -41,16 +43,22 @@ static void bracket_row(breach_ctx *ctx, double h, double phi, double beta,
   fflush(stdout);
 }
 
-static void row(breach_ctx *ctx, int dim, double h, double phi)
+static void row_case(breach_ctx *ctx, const struct slope_case *sc)
 {
   struct slope_result r;
-  if (slope_run(ctx, dim, h, phi, BENCH_END, &r)) return;
+  if (slope_run_case(ctx, sc, &r)) return;
   double per = 1e3 * r.wall / (r.steps * r.iterations) / (r.elements / 1e3);
   printf("%4d %6.2f %6g %9ld %10ld %7ld %10.2f %8.2f %8.1f %+8.1f %12.3f "
-         "%+9.1f\n", dim, h, phi, r.elements, r.particles, r.steps, r.wall,
-         r.iterations, r.angle_deg, r.angle_deg - phi, per,
+         "%+9.1f\n", sc->dim, sc->h, sc->phi, r.elements, r.particles, r.steps,
+         r.wall, r.iterations, r.angle_deg, r.angle_deg - sc->phi, per,
          100 * r.volume_change);
   fflush(stdout);
+}
+
+static void row(breach_ctx *ctx, int dim, double h, double phi)
+{
+  const struct slope_case sc = {dim, h, phi, BENCH_END, 0.0, SLOPE_MU_S};
+  row_case(ctx, &sc);
 }
 
 static void row_header(void)
@@ -63,10 +71,13 @@ static void row_header(void)
 int main(int argc, char **argv)
 {
   breach_ctx *ctx = t_ctx();
-  /* one case: bench pfem2 case DIM H PHI */
-  if (argc == 5 && !strcmp(argv[1], "case")) {
+  /* one case: bench pfem2 case DIM H PHI [T_END [MU_S]] */
+  if (argc >= 5 && argc <= 7 && !strcmp(argv[1], "case")) {
+    const struct slope_case sc = {atoi(argv[2]), atof(argv[3]), atof(argv[4]),
+                                  argc > 5 ? atof(argv[5]) : BENCH_END, 0.0,
+                                  argc > 6 ? atof(argv[6]) : SLOPE_MU_S};
     row_header();
-    row(ctx, atoi(argv[2]), atof(argv[3]), atof(argv[4]));
+    row_case(ctx, &sc);
     breach_ctx_destroy(&ctx);
     return t_done("bench-pfem2");
   }
