@@ -406,8 +406,9 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->law_rate = calloc((size_t)m->n_elems, sizeof *s->law_rate);
   s->law_pressure = calloc((size_t)m->n_elems, sizeof *s->law_pressure);
   s->law_mu = calloc((size_t)m->n_elems, sizeof *s->law_mu);
-  const size_t ring = (size_t)(s->anderson_depth > 0 ? s->anderson_depth : 1) *
-                      (size_t)m->n_elems;
+  const int depth_max = s->anderson_depth > s->retry_anderson_depth
+                            ? s->anderson_depth : s->retry_anderson_depth;
+  const size_t ring = (size_t)(depth_max > 0 ? depth_max : 1) * (size_t)m->n_elems;
   s->aa_x = calloc((size_t)m->n_elems, sizeof *s->aa_x);
   s->aa_f = calloc((size_t)m->n_elems, sizeof *s->aa_f);
   s->aa_dx = calloc(ring, sizeof *s->aa_dx);
@@ -514,7 +515,10 @@ void pfem2_solve_destroy(struct pfem2 *s)
  * drops the history. */
 static void anderson_mix(struct pfem2 *s, size_t n, double *x, const double *f)
 {
-  const int depth = s->anderson_depth;
+  /* a step retried after relaxed Picard failed it mixes with the retry
+   * depth */
+  const int depth = s->failures > 0 && s->retry_anderson_depth > s->anderson_depth
+                        ? s->retry_anderson_depth : s->anderson_depth;
   const double w = s->relaxation;
   double fnorm = 0;
   for (size_t k = 0; k < n; k++) fnorm += f[k] * f[k];

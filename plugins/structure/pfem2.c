@@ -60,6 +60,11 @@ static const struct breach_param pfem2_params[] = {
    "point (0: relaxed Picard only); 2 cuts the iterations per step at "
    "tolerance 1e-3 by a third but can fail the first step of a run from "
    "rest (docs/theory-pfem2.md)"},
+  {"retry_anderson_depth", BREACH_PARAM_INT, NULL, "3", 0, PFEM2_ANDERSON_MAX, 0, NULL, 0,
+   "Anderson depth of a step retried after its nonlinear iteration failed "
+   "(when above anderson_depth): relaxed Picard stalls in the first step "
+   "from rest of phi = 47 deg on the 0.02 m settlement mesh at any step "
+   "size, Anderson mixing passes it; 0: retries use anderson_depth"},
   {"max_iterations", BREACH_PARAM_INT, NULL, "50", 1, 1000, 0, NULL, 0,
    "nonlinear iterations per step before the step is retried smaller; the "
    "first step from rest of a steep face needs 21 to 25 (phi >= 40 deg, "
@@ -203,6 +208,7 @@ static int pfem2_create(void *state, const struct breach_env *env)
   s->max_iterations = (int)breach_param_int(p, "max_iterations");
   s->relaxation = breach_param_double(p, "relaxation");
   s->anderson_depth = (int)breach_param_int(p, "anderson_depth");
+  s->retry_anderson_depth = (int)breach_param_int(p, "retry_anderson_depth");
   s->max_failures = (int)breach_param_int(p, "max_failures");
   s->pic = breach_param_double(p, "pic");
   s->reseed = breach_param_bool(p, "reseed");

@@ -63,6 +63,7 @@ struct pfem2 {
   int max_iterations;
   double relaxation;        /* [1] share of the new viscosity per iteration */
   int anderson_depth;       /* past iterates of the Anderson mixing, 0: none */
+  int retry_anderson_depth; /* the same for a retried step */
 /* largest anderson_depth: the least-squares problem is solved on the
  * stack, and more history than this only mixes stale iterates */
 #define PFEM2_ANDERSON_MAX 20
