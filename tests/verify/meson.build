@@ -36,6 +36,7 @@ verify_tests += {
   'pfem2-bingham' : files('pfem2-bingham.c'),
   'pfem2-repose' : files('pfem2-repose.c'),
   'pfem2-incline' : files('pfem2-incline.c'),
+  'pfem2-retry' : files('pfem2-retry.c'),
 }
 
 # structure: pfem2, results independent of the thread count

@@ -1,0 +1,54 @@
+/* The first step from rest of the steepest settlement case (phi = 47 deg)
+ * on the fine 0.02 m mesh: relaxed Picard stalls at a relative change of
+ * 1-3 % at every step size (docs/theory-pfem2.md, Parameters), so the step
+ * is retried with Anderson mixing (retry_anderson_depth, default 3), which
+ * converges.  Without it (retry_anderson_depth: 0) the run must stop with
+ * the one-line non-convergence error naming the time. */
+#include "pfem2-slope.h"
+
+#define RETRY_H 0.02        /* [m] the finest settlement mesh */
+#define RETRY_PHI 47.0      /* [deg] */
+#define RETRY_END 0.01      /* [s] one dt_max: the first steps from rest */
+
+static int run_first(breach_ctx *ctx, const char *name, const char *extra,
+                     long *steps, long *rejected)
+{
+  char text[4600], file[64], out[4200];
+  const struct slope_case sc = {2, RETRY_H, RETRY_PHI, RETRY_END, 0.0,
+                                SLOPE_MU_S};
+  slope_scene(&sc, RETRY_END, text, sizeof text - 128);
+  strcat(text, extra);
+  snprintf(file, sizeof file, "%s.yaml", name);
+  const char *scene = t_write_file(t_tmpdir(), file, text);
+  snprintf(out, sizeof out, "%s/out-%s", t_tmpdir(), name);
+  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
+                                 .output_dir = out,
+                                 .progress = BREACH_PROGRESS_NONE};
+  breach_run *run = NULL;
+  int rc = breach_run_open(ctx, scene, &o, &run);
+  if (!rc) rc = breach_run_execute(run);
+  if (run) {
+    *steps = run->clock.steps;
+    *rejected = run->clock.rejected;
+  }
+  breach_run_destroy(&run);
+  return rc;
+}
+
+int main(void)
+{
+  breach_ctx *ctx = t_ctx();
+  long steps = 0, rejected = 0;
+  T_OK(ctx, run_first(ctx, "retry", "", &steps, &rejected));
+  printf("  phi = %g deg, h = %g m, to %g s with the Anderson retry: %ld "
+         "steps, %ld rejected\n", RETRY_PHI, RETRY_H, RETRY_END, steps,
+         rejected);
+  T_CHECK(steps > 0);
+  /* the retry is what passes it: the first attempt fails */
+  T_CHECK(rejected > 0);
+  T_ERR(ctx, run_first(ctx, "picard", "      retry_anderson_depth: 0\n",
+                       &steps, &rejected),
+        BREACH_ERR_SOLVER, "nonlinear iteration did not converge at t = 0 s");
+  breach_ctx_destroy(&ctx);
+  return t_done("pfem2-retry");
+}
