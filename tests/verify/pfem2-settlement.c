@@ -14,7 +14,7 @@
 #define SETTLE_H 0.1        /* [m] coarse mesh of the case */
 #define SETTLE_END 2.0      /* [s] the collapse is over after about 1 s */
 #define SETTLE_DT_MAX 0.01  /* [s] the module's dt_max in the scene */
-/* [deg] what the coarse mesh reaches (30 deg: -1.7, 40 deg: -0.1; the
+/* [deg] what the coarse mesh reaches (30 deg: -3.1, 40 deg: -0.3; the
  * coarse figures move by +-5 deg with the details of the iteration, and
  * the finer meshes are 4 to 6 deg low) */
 #define SETTLE_TOL 6.0
