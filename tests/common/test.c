@@ -113,6 +113,25 @@ const char *t_write_file(const char *dir, const char *name, const char *text)
   return b;
 }
 
+int t_try_scene(breach_ctx *ctx, const char *name, const char *text,
+                bool execute, breach_run **keep)
+{
+  const char *dir = t_tmpdir();
+  char file[256], out[4200];
+  snprintf(file, sizeof file, "%s.yaml", name);
+  const char *scene = t_write_file(dir, file, text);
+  snprintf(out, sizeof out, "%s/out-%s", dir, name);
+  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
+                                 .output_dir = out,
+                                 .progress = BREACH_PROGRESS_NONE};
+  breach_run *run = NULL;
+  int rc = breach_run_open(ctx, scene, &o, &run);
+  if (!rc && execute) rc = breach_run_execute(run);
+  if (keep) *keep = run;
+  else breach_run_destroy(&run);
+  return rc;
+}
+
 breach_run *t_run_scene(breach_ctx *ctx, const char *name, const char *text,
                         double *wall)
 {

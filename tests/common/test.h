@@ -5,6 +5,7 @@
 
 #include <breach/plugin.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 
 extern int t_failures;
@@ -59,6 +60,11 @@ const char *t_write_file(const char *dir, const char *name, const char *text);
  * recorded; *wall (may be NULL) receives the run's wall time [s]. */
 breach_run *t_run_scene(breach_ctx *ctx, const char *name, const char *text,
                         double *wall);
+/* The same without recording a failure: the status of opening and (when
+ * execute) executing the scene.  With keep, *keep receives the run (NULL
+ * if it did not open), which the caller destroys. */
+int t_try_scene(breach_ctx *ctx, const char *name, const char *text,
+                bool execute, breach_run **keep);
 
 /* The plugins of one kind found on the search path, for conformance tests:
  * every file <kind>-<name>.so except test plugins (<kind>-test-*), each

@@ -42,18 +42,7 @@ static int run_mesh(breach_ctx *ctx, const char *name, const char *mesh,
     "  - plugin: fluid-levelset\n"
     "    params:\n"
     "%s", mesh, params);
-  char file[64], out[4200];
-  snprintf(file, sizeof file, "%s.yaml", name);
-  const char *scene = t_write_file(t_tmpdir(), file, text);
-  snprintf(out, sizeof out, "%s/out-%s", t_tmpdir(), name);
-  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
-                                 .output_dir = out,
-                                 .progress = BREACH_PROGRESS_NONE};
-  breach_run *run = NULL;
-  int rc = breach_run_open(ctx, scene, &o, &run);
-  if (!rc) rc = breach_run_execute(run);
-  breach_run_destroy(&run);
-  return rc;
+  return t_try_scene(ctx, name, text, true, NULL);
 }
 
 static int run_scene(breach_ctx *ctx, const char *name, const char *params)

@@ -32,19 +32,9 @@ static const char good_params[] =
 static int try_scene(breach_ctx *ctx, const char *name, const char *params,
                      bool execute)
 {
-  char text[4096], file[64], out[4200];
+  char text[4096];
   snprintf(text, sizeof text, "%s%s", mesh_section, params);
-  snprintf(file, sizeof file, "%s.yaml", name);
-  const char *scene = t_write_file(t_tmpdir(), file, text);
-  snprintf(out, sizeof out, "%s/out-%s", t_tmpdir(), name);
-  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
-                                 .output_dir = out,
-                                 .progress = BREACH_PROGRESS_NONE};
-  breach_run *run = NULL;
-  int rc = breach_run_open(ctx, scene, &o, &run);
-  if (!rc && execute) rc = breach_run_execute(run);
-  breach_run_destroy(&run);
-  return rc;
+  return t_try_scene(ctx, name, text, execute, NULL);
 }
 
 int main(void)

@@ -13,20 +13,13 @@
 static int run_first(breach_ctx *ctx, const char *name, const char *extra,
                      long *steps, long *rejected)
 {
-  char text[4600], file[64], out[4200];
+  char text[4600];
   const struct slope_case sc = {2, RETRY_H, RETRY_PHI, RETRY_END, 0.0,
                                 SLOPE_MU_S};
   slope_scene(&sc, RETRY_END, text, sizeof text - 128);
   strcat(text, extra);
-  snprintf(file, sizeof file, "%s.yaml", name);
-  const char *scene = t_write_file(t_tmpdir(), file, text);
-  snprintf(out, sizeof out, "%s/out-%s", t_tmpdir(), name);
-  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
-                                 .output_dir = out,
-                                 .progress = BREACH_PROGRESS_NONE};
   breach_run *run = NULL;
-  int rc = breach_run_open(ctx, scene, &o, &run);
-  if (!rc) rc = breach_run_execute(run);
+  int rc = t_try_scene(ctx, name, text, true, &run);
   if (run) {
     *steps = run->clock.steps;
     *rejected = run->clock.rejected;
