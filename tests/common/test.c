@@ -113,8 +113,10 @@ const char *t_write_file(const char *dir, const char *name, const char *text)
   return b;
 }
 
-int t_try_scene(breach_ctx *ctx, const char *name, const char *text,
-                bool execute, breach_run **keep)
+/* Write name.yaml into the temporary directory and open it with its output
+ * in out-<name>. */
+static int open_scene(breach_ctx *ctx, const char *name, const char *text,
+                      breach_run **run)
 {
   const char *dir = t_tmpdir();
   char file[256], out[4200];
@@ -124,8 +126,15 @@ int t_try_scene(breach_ctx *ctx, const char *name, const char *text,
   struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
                                  .output_dir = out,
                                  .progress = BREACH_PROGRESS_NONE};
-  breach_run *run = NULL;
-  int rc = breach_run_open(ctx, scene, &o, &run);
+  *run = NULL;
+  return breach_run_open(ctx, scene, &o, run);
+}
+
+int t_try_scene(breach_ctx *ctx, const char *name, const char *text,
+                bool execute, breach_run **keep)
+{
+  breach_run *run;
+  int rc = open_scene(ctx, name, text, &run);
   if (!rc && execute) rc = breach_run_execute(run);
   if (keep) *keep = run;
   else breach_run_destroy(&run);
@@ -135,17 +144,10 @@ int t_try_scene(breach_ctx *ctx, const char *name, const char *text,
 breach_run *t_run_scene(breach_ctx *ctx, const char *name, const char *text,
                         double *wall)
 {
-  const char *dir = t_tmpdir();
-  char file[256], out[4200];
-  snprintf(file, sizeof file, "%s.yaml", name);
-  const char *scene = t_write_file(dir, file, text);
-  snprintf(out, sizeof out, "%s/out-%s", dir, name);
-  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
-                                 .output_dir = out,
-                                 .progress = BREACH_PROGRESS_NONE};
-  breach_run *run = NULL;
-  if (breach_run_open(ctx, scene, &o, &run)) {
+  breach_run *run;
+  if (open_scene(ctx, name, text, &run)) {
     t_fail(__FILE__, __LINE__, "open %s: %s", name, breach_error_message(ctx));
+    breach_run_destroy(&run);
     return NULL;
   }
   double t0 = breach_wtime();
