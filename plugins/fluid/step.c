@@ -268,6 +268,20 @@ static void matvec_rows(const struct breach_csr *A, const double *x, double *y,
   }
 }
 
+/* z = M^-1 r on the given rows: M the last Cholesky factor of A (every
+ * row) or the diagonal of A. */
+static int precondition(struct fluid *f, bool chol, const double *r,
+                        double *z, const breach_idx *rows, breach_idx nr)
+{
+  if (chol) return breach_solver_solve(f->solver, r, z);
+  const double *diag = f->A->val;
+  for (breach_idx k = 0; k < nr; k++) {
+    const breach_idx i = rows[k];
+    z[i] = r[i] / diag[f->e.diag[i]];
+  }
+  return BREACH_OK;
+}
+
 /* A dp = b by conjugate gradients with the preconditioner of
  * f->pressure_solver, starting from x (holding the Dirichlet values in its
  * fixed rows).  Cholesky: the last factorisation of A, an excellent
@@ -283,7 +297,6 @@ static int pressure_solve(struct fluid *f)
   const breach_idx n = f->n;
   const bool chol = f->pressure_solver == FLUID_PRESSURE_CHOLESKY;
   double *r = f->cg_r, *z = f->cg_z, *q = f->cg_p, *Aq = f->cg_q;
-  const double *diag = f->A->val;
   if (chol && !f->factored) {
     BREACH_CALL(breach_solver_factor(f->solver, f->A));
     f->factored = true;
@@ -297,14 +310,7 @@ static int pressure_solve(struct fluid *f)
   matvec_rows(f->A, f->dp, Aq, rows, nr);
   for (breach_idx k = 0; k < nr; k++) r[rows[k]] = f->b[rows[k]] - Aq[rows[k]];
   const double tol = f->cg_tol * (bnorm > 0 ? bnorm : 1.0);
-  if (chol) {
-    BREACH_CALL(breach_solver_solve(f->solver, r, z));
-  } else {
-    for (breach_idx k = 0; k < nr; k++) {
-      const breach_idx i = rows[k];
-      z[i] = r[i] / diag[f->e.diag[i]];
-    }
-  }
+  BREACH_CALL(precondition(f, chol, r, z, rows, nr));
   for (breach_idx k = 0; k < nr; k++) q[rows[k]] = z[rows[k]];
   double rz = dot_rows(r, z, rows, nr);
   int it = 0;
@@ -326,14 +332,7 @@ static int pressure_solve(struct fluid *f)
       f->dp[i] += alpha * q[i];
       r[i] -= alpha * Aq[i];
     }
-    if (chol) {
-      BREACH_CALL(breach_solver_solve(f->solver, r, z));
-    } else {
-      for (breach_idx k = 0; k < nr; k++) {
-        const breach_idx i = rows[k];
-        z[i] = r[i] / diag[f->e.diag[i]];
-      }
-    }
+    BREACH_CALL(precondition(f, chol, r, z, rows, nr));
     double rz1 = dot_rows(r, z, rows, nr);
     for (breach_idx k = 0; k < nr; k++) {
       const breach_idx i = rows[k];
