@@ -53,6 +53,12 @@ int main(void)
            "0.01, friction_deg: 95}\n", good_params);
   T_ERR(ctx, try_scene(ctx, "friction", p, false), BREACH_ERR_INPUT,
         "friction_deg");
+  snprintf(p, sizeof p, "%s      retry_anderson_depth: -1\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "retry-depth", p, false), BREACH_ERR_INPUT,
+        "retry_anderson_depth");
+  snprintf(p, sizeof p, "%s      retry_anderson_depth: 21\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "retry-depth-big", p, false), BREACH_ERR_INPUT,
+        "retry_anderson_depth");
   /* the friction angle's range is [0, 90): both ends and beyond */
   const double bad_phi[] = {90.0, -5.0};
   for (int k = 0; k < 2; k++) {
