@@ -39,16 +39,6 @@
  * spread over the element rather than along one edge. */
 #define REFILL_STRIDE 7
 
-static inline const double *node_x(const struct breach_mesh *m, breach_idx n)
-{
-  return m->x + (size_t)n * (size_t)m->dim;
-}
-
-static inline const breach_idx *elem_nodes(const struct breach_mesh *m,
-                                           breach_idx e)
-{
-  return m->elem + (size_t)e * (size_t)(m->dim + 1);
-}
 
 double pfem2_gradients(const struct breach_mesh *m, breach_idx e, double *grad)
 {

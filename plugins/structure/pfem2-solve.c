@@ -25,12 +25,6 @@
  * precision. */
 #define SLIP_PENALTY 1e10
 
-static inline const breach_idx *elem_nodes(const struct breach_mesh *m,
-                                           breach_idx e)
-{
-  return m->elem + (size_t)e * (size_t)(m->dim + 1);
-}
-
 static double det3(const double *a, const double *b, const double *c)
 {
   return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
@@ -309,6 +303,14 @@ static breach_idx nearest_node(const struct breach_mesh *m, const double *x)
   return best;
 }
 
+/* The first fixed pressure of the scene is the reference of the air at
+ * rest beyond the band (air_layers >= 0). */
+static void set_reference(struct pfem2 *s, breach_idx n, double value)
+{
+  s->p_ref = value;
+  for (int d = 0; d < s->dim; d++) s->x_ref[d] = node_x(s->mesh, n)[d];
+}
+
 static int read_boundary(struct pfem2 *s, const breach_snode *item, size_t i,
                          int *pressure_points)
 {
@@ -343,6 +345,7 @@ static int read_boundary(struct pfem2 *s, const breach_snode *item, size_t i,
     breach_idx n = nearest_node(m, x);
     s->fixed[(size_t)n * (size_t)B + (size_t)dim] = 1;
     s->fixed_value[(size_t)n * (size_t)B + (size_t)dim] = value;
+    if (!*pressure_points) set_reference(s, n, value);
     (*pressure_points)++;
     return BREACH_OK;
   }
@@ -363,6 +366,7 @@ static int read_boundary(struct pfem2 *s, const breach_snode *item, size_t i,
       if (!strcmp(type, "pressure") || outflow) {
         s->fixed[r + (size_t)dim] = 1;
         s->fixed_value[r + (size_t)dim] = value;
+        if (!*pressure_points) set_reference(s, n, value);
         (*pressure_points)++;
       }
       if (!strcmp(type, "noslip")) {
@@ -823,6 +827,71 @@ static void mark_active(struct pfem2 *s, const double *phase)
   }
 }
 
+/* The band's edge (faces between a solved and an unsolved element) is
+ * loaded with the pressure of the air at rest beyond it, hydrostatic from
+ * the scene's reference, p_h(x) = p_ref + rho_air g . (x - x_ref): the
+ * traction -p_h n, integrated exactly (p_h is linear).  Without it the edge
+ * was traction-free, p = 0 along a jagged line across the hydrostatic air,
+ * and the imbalance (up to rho_air g h per element) drove air through the
+ * edge that dragged the strengthless surface rockfill along. */
+static void band_edge_traction(struct pfem2 *s, double *rhs)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, nv = s->nv, B = dim + 1;
+  const double rho = s->density[PFEM2_AIR];
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    if (!s->elem_active[e]) continue;
+    const breach_idx *c = elem_nodes(m, e);
+    for (int k = 0; k < nv; k++) {
+      breach_idx f = m->e2e[(size_t)e * (size_t)nv + (size_t)k];
+      if (f < 0 || s->elem_active[f]) continue;
+      /* the face opposite vertex k: its dim nodes, normal away from k */
+      breach_idx fn[3];
+      int q = 0;
+      for (int j = 0; j < nv; j++)
+        if (j != k) fn[q++] = c[j];
+      const double *x0 = node_x(m, fn[0]), *x1 = node_x(m, fn[1]), *xk = node_x(m, c[k]);
+      double nrm[3], area;
+      if (dim == 2) {
+        nrm[0] = x1[1] - x0[1];
+        nrm[1] = x0[0] - x1[0];
+        area = hypot(nrm[0], nrm[1]);
+      } else {
+        const double *x2 = node_x(m, fn[2]);
+        double a[3], b[3];
+        for (int d = 0; d < 3; d++) {
+          a[d] = x1[d] - x0[d];
+          b[d] = x2[d] - x0[d];
+        }
+        nrm[0] = a[1] * b[2] - a[2] * b[1];
+        nrm[1] = a[2] * b[0] - a[0] * b[2];
+        nrm[2] = a[0] * b[1] - a[1] * b[0];
+        area = 0.5 * sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+      }
+      double out = 0, len = 0;
+      for (int d = 0; d < dim; d++) {
+        out += nrm[d] * (x0[d] - xk[d]);
+        len += nrm[d] * nrm[d];
+      }
+      len = sqrt(len);
+      if (!(len > 0)) continue;
+      for (int d = 0; d < dim; d++) nrm[d] *= (out < 0 ? -1.0 : 1.0) / len;
+      double ph[3], sum = 0;
+      for (int j = 0; j < dim; j++) {
+        ph[j] = s->p_ref;
+        for (int d = 0; d < dim; d++)
+          ph[j] += rho * s->gravity[d] * (node_x(m, fn[j])[d] - s->x_ref[d]);
+        sum += ph[j];
+      }
+      /* int N_a p_h over a face of dim vertices: A (sum + p_a) / (dim (dim + 1)) */
+      for (int j = 0; j < dim; j++) {
+        const double load = area * (sum + ph[j]) / (dim * (dim + 1));
+        for (int d = 0; d < dim; d++) rhs[(size_t)fn[j] * (size_t)B + (size_t)d] -= load * nrm[d];
+      }
+    }
+  }
+}
+
 /* Assemble the system of the current iterate and solve it: the element
  * systems are computed in parallel into per-element buffers and scattered
  * in element order, so the matrix does not depend on the thread count. */
@@ -855,6 +924,7 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
         for (int k = 0; k < B; k++) s->rhs[(size_t)c[a] * (size_t)B + (size_t)k] += fe[a * B + k];
     }
   }
+  if (s->air_layers >= 0) band_edge_traction(s, s->rhs);
   for (breach_idx n = 0; n < m->n_nodes; n++) {
     const double *nn = s->slip_nn + (size_t)n * (size_t)(dim * dim);
     const breach_idx *pos = s->diag_pos + (size_t)n * (size_t)(dim * dim);

@@ -76,8 +76,9 @@ static const struct breach_param pfem2_params[] = {
    "reference); a little damps particle noise FLIP never dissipates"},
   {"air_layers", BREACH_PARAM_INT, NULL, "-1", -1, 1000000, 0, NULL, 0,
    "layers of air elements solved around the rockfill, the air beyond held "
-   "at rest with p = 0 (the band's edge is an open boundary); -1: every "
-   "element, as the reference"},
+   "at rest (the band's edge carries its hydrostatic pressure from the "
+   "first fixed pressure of boundaries); -1: every element, as the "
+   "reference"},
   {"reseed", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "refill elements the flow leaves with too few particles"},
   {"volume_correction", BREACH_PARAM_BOOL, NULL, "false", 0, 0, 0, NULL, 0,

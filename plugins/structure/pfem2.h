@@ -46,6 +46,17 @@ struct pfem2_shape {
 /* Boundary kinds of the `boundaries` parameter. */
 enum pfem2_bc { PFEM2_BC_NONE = 0, PFEM2_BC_SLIP = 1, PFEM2_BC_NOSLIP = 2 };
 
+static inline const double *node_x(const struct breach_mesh *m, breach_idx n)
+{
+  return m->x + (size_t)n * (size_t)m->dim;
+}
+
+static inline const breach_idx *elem_nodes(const struct breach_mesh *m,
+                                           breach_idx e)
+{
+  return m->elem + (size_t)e * (size_t)(m->dim + 1);
+}
+
 struct pfem2 {
   const struct breach_env *env;
   breach_ctx *ctx;
@@ -115,6 +126,8 @@ struct pfem2 {
   unsigned char *node_active; /* n_nodes */
   int air_layers;           /* air elements solved around the rockfill */
   double solved_share;      /* [1] elements solved in the last step */
+  double p_ref, x_ref[3];   /* [Pa], [m] a fixed pressure of the scene: the
+                               reference of the air at rest beyond the band */
   double solved_sum;        /* sum of solved_share over accepted steps */
   double *slip_nn;          /* n_nodes * dim * dim: sum of n n^T of slip faces */
   breach_idx *diag_pos;     /* n_nodes * dim * dim: positions in A->val */

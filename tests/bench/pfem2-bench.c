@@ -7,9 +7,10 @@
  * Reynolds number below 1 once the face has fallen), and the stability of
  * slopes built at rest at phi -+ 2 deg and at the criterion's static limit
  * phi_MC = asin(tan phi) -+ 2 deg (docs/theory-pfem2.md, "Static
- * slopes").  `breach bench pfem2 case DIM H PHI [T_END [MU_S]]` runs one
- * settlement row (T_END [s], default BENCH_END; MU_S [Pa s], default
- * SLOPE_MU_S). */
+ * slopes").  `breach bench pfem2 case DIM H PHI [T_END [MU_S [PARAMS]]]`
+ * runs one settlement row (T_END [s], default BENCH_END; MU_S [Pa s],
+ * default SLOPE_MU_S; PARAMS more module parameters on one line of YAML,
+ * such as "air_layers: 3"). */
 #include "../verify/pfem2-slope.h"
 
 #define BENCH_END 2.0       /* [s] the collapse is over after about 1 s */
@@ -22,7 +23,7 @@
 static void slow_row(breach_ctx *ctx, double h, double phi)
 {
   struct slope_result r;
-  const struct slope_case sc = {2, h, phi, BENCH_END_SLOW, 0.0, BENCH_MU_SLOW};
+  const struct slope_case sc = {2, h, phi, BENCH_END_SLOW, 0.0, BENCH_MU_SLOW, NULL};
   if (slope_run_case(ctx, &sc, &r)) return;
   printf("%6.2f %6g %9ld %10.2f %8.2f %8.1f %+8.1f %10.2g %+9.1f\n", h, phi,
          r.elements, r.wall, r.iterations, r.angle_deg, r.angle_deg - phi,
@@ -34,7 +35,7 @@ static void bracket_row(breach_ctx *ctx, double h, double phi, double beta,
                         const char *what)
 {
   struct slope_result r;
-  const struct slope_case sc = {2, h, phi, BENCH_END, beta, SLOPE_MU_S};
+  const struct slope_case sc = {2, h, phi, BENCH_END, beta, SLOPE_MU_S, NULL};
   if (slope_run_case(ctx, &sc, &r)) return;
   printf("%6.2f %6g %-15s %6.1f %9ld %10.2f %8.2f %8.2f %10.2g %s\n", h, phi,
          what, beta, r.elements, r.wall, r.angle0_deg, r.angle_deg,
@@ -57,7 +58,7 @@ static void row_case(breach_ctx *ctx, const struct slope_case *sc)
 
 static void row(breach_ctx *ctx, int dim, double h, double phi)
 {
-  const struct slope_case sc = {dim, h, phi, BENCH_END, 0.0, SLOPE_MU_S};
+  const struct slope_case sc = {dim, h, phi, BENCH_END, 0.0, SLOPE_MU_S, NULL};
   row_case(ctx, &sc);
 }
 
@@ -71,11 +72,12 @@ static void row_header(void)
 int main(int argc, char **argv)
 {
   breach_ctx *ctx = t_ctx();
-  /* one case: bench pfem2 case DIM H PHI [T_END [MU_S]] */
-  if (argc >= 5 && argc <= 7 && !strcmp(argv[1], "case")) {
+  /* one case: bench pfem2 case DIM H PHI [T_END [MU_S [PARAMS]]] */
+  if (argc >= 5 && argc <= 8 && !strcmp(argv[1], "case")) {
     const struct slope_case sc = {atoi(argv[2]), atof(argv[3]), atof(argv[4]),
                                   argc > 5 ? atof(argv[5]) : BENCH_END, 0.0,
-                                  argc > 6 ? atof(argv[6]) : SLOPE_MU_S};
+                                  argc > 6 ? atof(argv[6]) : SLOPE_MU_S,
+                                  argc > 7 ? argv[7] : NULL};
     row_header();
     row_case(ctx, &sc);
     breach_ctx_destroy(&ctx);

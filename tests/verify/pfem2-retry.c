@@ -15,7 +15,7 @@ static int run_first(breach_ctx *ctx, const char *name, const char *extra,
 {
   char text[4600];
   const struct slope_case sc = {2, RETRY_H, RETRY_PHI, RETRY_END, 0.0,
-                                SLOPE_MU_S};
+                                SLOPE_MU_S, NULL};
   slope_scene(&sc, RETRY_END, text, sizeof text - 128);
   strcat(text, extra);
   breach_run *run = NULL;

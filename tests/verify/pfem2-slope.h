@@ -140,6 +140,7 @@ struct slope_case {
   double t_end;      /* [s] */
   double beta_deg;   /* [deg] initial slope; 0: vertical face */
   double viscosity;  /* [Pa s] mu_s of the law */
+  const char *params;/* more module parameters, "key: value, ..." (or NULL) */
 };
 
 #define SLOPE_MU_S 0.01     /* [Pa s] thesis table 4.2 */
@@ -213,9 +214,12 @@ static void slope_scene(const struct slope_case *sc, double t_end,
     "        - {name: sides, type: slip}\n"
     "        - {name: top, type: pressure}\n"
     "      toe: %s\n"
-    "      tolerance: %g\n",
+    "      tolerance: %g\n"
+    "%s%s%s",
     dim, h, geometry, t_end, gravity, region, sc->viscosity, phi,
-    dim == 2 ? "[0.8, 0]" : "[0.8, 0.1, 0]", SLOPE_TOLERANCE);
+    dim == 2 ? "[0.8, 0]" : "[0.8, 0.1, 0]", SLOPE_TOLERANCE,
+    sc->params ? "      " : "", sc->params ? sc->params : "",
+    sc->params ? "\n" : "");
 }
 
 /* Run a case; r->speed_end is the largest rockfill particle speed of the
@@ -317,7 +321,7 @@ static inline double slope_static_limit(double phi_deg)
 static inline int slope_run(breach_ctx *ctx, int dim, double h, double phi,
                      double t_end, struct slope_result *r)
 {
-  const struct slope_case sc = {dim, h, phi, t_end, 0.0, SLOPE_MU_S};
+  const struct slope_case sc = {dim, h, phi, t_end, 0.0, SLOPE_MU_S, NULL};
   return slope_run_case(ctx, &sc, r);
 }
 

@@ -18,9 +18,6 @@
 #define PRESSURE_TOL 0.005  /* [1] case 1 */
 #define DRIFT_TOL 0.001     /* [1] relative change of the bottom pressure
                                over the second half of the run */
-/* [1] with the air band: its open edge (p = 0, below the tank's top) lets
- * the air leave and drag surface rockfill out (measured 0.70 % low) */
-#define BAND_PRESSURE_TOL 0.01
 /* [m/s] case 1: velocity at the rockfill nodes (the solved field; the
  * particles' FLIP velocities carry more noise, reported in the series) */
 #define ROCK_SPEED_TOL 1e-6
@@ -136,10 +133,11 @@ static void tank(breach_ctx *ctx)
          "%.2f s wall: bottom pressure %.1f Pa (error %.3f %%), largest speed "
          "at rockfill nodes %.2e m/s\n", 100 * share, wall3, p3, 100 * err,
          rock_speed);
-  /* the band's open edge does not hold the surface rockfill at rest yet
-   * (docs/theory-pfem2.md): only the share and the pressure are checked */
+  /* the band's edge carries the hydrostatic air beyond it: the same
+   * targets as the whole tank */
   T_CHECK(share < 1.0);
-  T_CHECK(err < BAND_PRESSURE_TOL);
+  T_CHECK(err < PRESSURE_TOL);
+  T_CHECK(rock_speed < ROCK_SPEED_TOL);
   breach_run_destroy(&run);
 }
 
