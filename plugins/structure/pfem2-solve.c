@@ -389,22 +389,161 @@ static int read_boundary(struct pfem2 *s, const breach_snode *item, size_t i,
   return BREACH_OK;
 }
 
+/* [layers] of elements analysed beyond the band, so that the band can
+ * move that far before the region's system is analysed again (the
+ * interface moves at most a Courant fraction of an element per step) */
+#define PFEM2_REGION_MARGIN 2
+/* [1] the region is analysed again, smaller, when the band fills less than
+ * this share of its elements (the rockfill has left most of it) */
+#define PFEM2_REGION_MIN_FILL 0.5
+
+static void region_free(struct pfem2 *s)
+{
+  breach_solver_destroy(&s->solver);
+  breach_csr_map_destroy(&s->map);
+  breach_csr_destroy(&s->A);
+  free(s->node_global);
+  free(s->reg_conn);
+  free(s->reg_ptr);
+  free(s->reg_adj);
+  free(s->diag_pos);
+  free(s->lrhs);
+  free(s->fixed_step);
+  free(s->fixed_step_value);
+  s->node_global = s->reg_conn = s->reg_ptr = s->reg_adj = s->diag_pos = NULL;
+  s->lrhs = s->fixed_step_value = NULL;
+  s->fixed_step = NULL;
+  if (s->node_local)
+    for (breach_idx n = 0; n < s->mesh->n_nodes; n++) s->node_local[n] = -1;
+  if (s->elem_slot)
+    for (breach_idx e = 0; e < s->mesh->n_elems; e++) s->elem_slot[e] = -1;
+  s->reg_nodes = s->reg_elems = 0;
+}
+
+/* The region of the solved elements (elem_active) grown by
+ * PFEM2_REGION_MARGIN layers: local numbering in global order, the node
+ * graph of its elements, the matrix pattern, the scatter map and the
+ * symbolic analysis.  Allocates: called when the band leaves the region,
+ * as a remeshing would. */
+static int region_build(struct pfem2 *s)
+{
+  const struct breach_mesh *m = s->mesh;
+  const int dim = s->dim, nv = s->nv, B = dim + 1;
+  region_free(s);
+  /* membership: elem_slot 0 (in) / -1, node_local 0 (marked) / -1 */
+  for (breach_idx e = 0; e < m->n_elems; e++)
+    if (s->elem_active[e]) s->elem_slot[e] = 0;
+  for (int layer = 0; layer < PFEM2_REGION_MARGIN; layer++) {
+    for (breach_idx e = 0; e < m->n_elems; e++)
+      if (s->elem_slot[e] == 0)
+        for (int k = 0; k < nv; k++) s->node_local[elem_nodes(m, e)[k]] = 0;
+    for (breach_idx e = 0; e < m->n_elems; e++)
+      for (int k = 0; k < nv && s->elem_slot[e] < 0; k++)
+        if (s->node_local[elem_nodes(m, e)[k]] == 0) s->elem_slot[e] = 1;
+    for (breach_idx e = 0; e < m->n_elems; e++)
+      if (s->elem_slot[e] == 1) s->elem_slot[e] = 0;
+  }
+  for (breach_idx n = 0; n < m->n_nodes; n++) s->node_local[n] = -1;
+  for (breach_idx e = 0; e < m->n_elems; e++)
+    if (s->elem_slot[e] == 0)
+      for (int k = 0; k < nv; k++) s->node_local[elem_nodes(m, e)[k]] = 0;
+  breach_idx ne = 0, nn = 0;
+  for (breach_idx e = 0; e < m->n_elems; e++)
+    if (s->elem_slot[e] == 0) s->elem_slot[e] = ne++;
+  for (breach_idx n = 0; n < m->n_nodes; n++)
+    if (s->node_local[n] == 0) s->node_local[n] = nn++;
+  s->reg_elems = ne;
+  s->reg_nodes = nn;
+  s->node_global = malloc((size_t)nn * sizeof *s->node_global);
+  s->reg_conn = malloc((size_t)ne * (size_t)nv * sizeof *s->reg_conn);
+  s->reg_ptr = calloc((size_t)nn + 1, sizeof *s->reg_ptr);
+  s->diag_pos = malloc((size_t)nn * (size_t)(dim * dim) * sizeof *s->diag_pos);
+  s->lrhs = malloc((size_t)nn * (size_t)B * sizeof *s->lrhs);
+  s->fixed_step = malloc((size_t)nn * (size_t)B);
+  s->fixed_step_value = malloc((size_t)nn * (size_t)B * sizeof *s->fixed_step_value);
+  breach_idx *stamp = malloc((size_t)(nn > 0 ? nn : 1) * sizeof *stamp);
+  BREACH_CHECK(s->node_global && s->reg_conn && s->reg_ptr && s->diag_pos &&
+               s->lrhs && s->fixed_step && s->fixed_step_value && stamp, s->ctx,
+               BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
+  for (breach_idx n = 0; n < m->n_nodes; n++)
+    if (s->node_local[n] >= 0) s->node_global[s->node_local[n]] = n;
+  for (breach_idx e = 0; e < m->n_elems; e++)
+    if (s->elem_slot[e] >= 0)
+      for (int k = 0; k < nv; k++)
+        s->reg_conn[(size_t)s->elem_slot[e] * (size_t)nv + (size_t)k] =
+            s->node_local[elem_nodes(m, e)[k]];
+  /* node graph of the region's elements: two passes, a stamp per node */
+  for (int pass = 0; pass < 2; pass++) {
+    for (breach_idx j = 0; j < nn; j++) stamp[j] = -1;
+    for (breach_idx j = 0; j < nn; j++) {
+      const breach_idx g = s->node_global[j];
+      breach_idx at = pass ? s->reg_ptr[j] : 0;
+      for (breach_idx k = m->n2e_ptr[g]; k < m->n2e_ptr[g + 1]; k++) {
+        const breach_idx e = m->n2e[k];
+        if (s->elem_slot[e] < 0) continue;
+        for (int q = 0; q < nv; q++) {
+          const breach_idx o = s->node_local[elem_nodes(m, e)[q]];
+          if (stamp[o] == j) continue;
+          stamp[o] = j;
+          if (pass) s->reg_adj[at] = o;
+          at++;
+        }
+      }
+      if (!pass) {
+        s->reg_ptr[j + 1] = s->reg_ptr[j] + at;
+      } else {
+        /* sorted rows: insertion sort of a few tens of entries */
+        breach_idx *row = s->reg_adj + s->reg_ptr[j];
+        const breach_idx len = s->reg_ptr[j + 1] - s->reg_ptr[j];
+        for (breach_idx a = 1; a < len; a++) {
+          breach_idx v = row[a], b = a;
+          for (; b > 0 && row[b - 1] > v; b--) row[b] = row[b - 1];
+          row[b] = v;
+        }
+      }
+    }
+    if (!pass) {
+      s->reg_adj = malloc((size_t)(s->reg_ptr[nn] > 0 ? s->reg_ptr[nn] : 1) *
+                          sizeof *s->reg_adj);
+      BREACH_CHECK(s->reg_adj, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+                   s->env->name);
+    }
+  }
+  free(stamp);
+  BREACH_CALL(breach_csr_create_from_graph(s->ctx, nn, s->reg_ptr, s->reg_adj,
+                                           B, &s->A));
+  BREACH_CALL(breach_csr_map_create(s->ctx, s->A, B, ne, nv, s->reg_conn,
+                                    &s->map));
+  for (breach_idx j = 0; j < nn; j++)
+    for (int a = 0; a < dim; a++)
+      for (int b = 0; b < dim; b++)
+        s->diag_pos[(size_t)j * (size_t)(dim * dim) + (size_t)(a * dim + b)] =
+            breach_csr_find(s->A, j * B + a, j * B + b);
+  s->analyses++;
+  /* The system is symmetric quasi-definite: the velocity block (mass,
+   * viscosity, slip penalty) is positive definite, the pressure block minus
+   * the stabilisation Laplacian, negative definite once a pressure is fixed,
+   * and the static condensation of the enrichment (a pivot of the pressure
+   * kind) keeps both signs; Dirichlet rows are decoupled.  So LDL^T exists
+   * without pivoting: half the work of KLU's LU, whose refactorisation was
+   * 62 % of a settlement run.  The fields agree with KLU's to 1e-12
+   * (relative, settlement at 0.05 m). */
+  return breach_solver_create(s->ctx, BREACH_SOLVER_LDL, s->A, &s->solver);
+}
+
 int pfem2_solve_setup(struct pfem2 *s)
 {
   const struct breach_mesh *m = s->mesh;
   const int dim = s->dim, B = dim + 1;
   const size_t nd = (size_t)m->n_nodes * (size_t)B;
-  BREACH_CALL(breach_csr_create_from_graph(s->ctx, m->n_nodes, m->n2n_ptr,
-                                           m->n2n, B, &s->A));
-  BREACH_CALL(breach_csr_map_create(s->ctx, s->A, B, m->n_elems, s->nv,
-                                    m->elem, &s->map));
   s->rhs = calloc(nd, sizeof *s->rhs);
   s->sol = calloc(nd, sizeof *s->sol);
   s->prev = calloc(nd, sizeof *s->prev);
   s->fixed = calloc(nd, 1);
   s->fixed_value = calloc(nd, sizeof *s->fixed_value);
   s->slip_nn = calloc((size_t)m->n_nodes * (size_t)(dim * dim), sizeof *s->slip_nn);
-  s->diag_pos = calloc((size_t)m->n_nodes * (size_t)(dim * dim), sizeof *s->diag_pos);
+  s->node_local = malloc((size_t)m->n_nodes * sizeof *s->node_local);
+  s->elem_slot = malloc((size_t)m->n_elems * sizeof *s->elem_slot);
   s->elem_mu = calloc((size_t)m->n_elems, sizeof *s->elem_mu);
   s->law_elems = calloc((size_t)m->n_elems, sizeof *s->law_elems);
   s->law_rate = calloc((size_t)m->n_elems, sizeof *s->law_rate);
@@ -419,8 +558,6 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->aa_df = calloc(ring, sizeof *s->aa_df);
   s->node_weight = calloc((size_t)m->n_nodes, sizeof *s->node_weight);
   s->elem_penr = calloc((size_t)m->n_elems, sizeof *s->elem_penr);
-  s->fixed_step = calloc(nd, 1);
-  s->fixed_step_value = calloc(nd, sizeof *s->fixed_step_value);
   s->elem_active = calloc((size_t)m->n_elems, 1);
   s->node_active = calloc((size_t)m->n_nodes, 1);
   const size_t me = (size_t)s->nv * (size_t)B;
@@ -428,17 +565,14 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->elem_f = malloc((size_t)PFEM2_ASSEMBLY_CHUNK * me * sizeof *s->elem_f);
   BREACH_CHECK(s->elem_K && s->elem_f, s->ctx, BREACH_ERR_NOMEM,
                "%s: out of memory", s->env->name);
-  BREACH_CHECK(s->fixed_step && s->fixed_step_value && s->elem_active &&
+  BREACH_CHECK(s->node_local && s->elem_slot && s->elem_active &&
                s->node_active && s->elem_penr && s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
-               s->slip_nn && s->diag_pos && s->elem_mu && s->law_elems &&
+               s->slip_nn && s->elem_mu && s->law_elems &&
                s->law_rate && s->law_pressure && s->law_mu && s->node_weight &&
                s->aa_x && s->aa_f && s->aa_dx && s->aa_df,
                s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
-  for (breach_idx n = 0; n < m->n_nodes; n++)
-    for (int a = 0; a < dim; a++)
-      for (int b = 0; b < dim; b++)
-        s->diag_pos[(size_t)n * (size_t)(dim * dim) + (size_t)(a * dim + b)] =
-            breach_csr_find(s->A, n * B + a, n * B + b);
+  for (breach_idx n = 0; n < m->n_nodes; n++) s->node_local[n] = -1;
+  for (breach_idx e = 0; e < m->n_elems; e++) s->elem_slot[e] = -1;
   for (breach_idx e = 0; e < m->n_elems; e++)
     for (int k = 0; k < s->nv; k++)
       s->node_weight[elem_nodes(m, e)[k]] += m->elem_volume[e] / s->nv;
@@ -459,29 +593,25 @@ int pfem2_solve_setup(struct pfem2 *s)
                "boundaries", bcs ? breach_snode_where(bcs)
                                  : breach_snode_where(s->env->node),
                s->env->name);
-  /* The system is symmetric quasi-definite: the velocity block (mass,
-   * viscosity, slip penalty) is positive definite, the pressure block minus
-   * the stabilisation Laplacian, negative definite once a pressure is fixed,
-   * and the static condensation of the enrichment (a pivot of the pressure
-   * kind) keeps both signs; Dirichlet rows are decoupled.  So LDL^T exists
-   * without pivoting: half the work of KLU's LU, whose refactorisation was
-   * 62 % of a settlement run.  The fields agree with KLU's to 1e-12
-   * (relative, settlement at 0.05 m). */
-  return breach_solver_create(s->ctx, BREACH_SOLVER_LDL, s->A, &s->solver);
+  /* with every element solved the region is the mesh, analysed once */
+  if (s->air_layers < 0) {
+    memset(s->elem_active, 1, (size_t)m->n_elems);
+    BREACH_CALL(region_build(s));
+  }
+  return BREACH_OK;
 }
 
 void pfem2_solve_destroy(struct pfem2 *s)
 {
-  breach_solver_destroy(&s->solver);
-  breach_csr_map_destroy(&s->map);
-  breach_csr_destroy(&s->A);
+  region_free(s);
+  free(s->node_local);
+  free(s->elem_slot);
   free(s->rhs);
   free(s->sol);
   free(s->prev);
   free(s->fixed);
   free(s->fixed_value);
   free(s->slip_nn);
-  free(s->diag_pos);
   free(s->elem_mu);
   free(s->law_elems);
   free(s->law_rate);
@@ -493,8 +623,6 @@ void pfem2_solve_destroy(struct pfem2 *s)
   free(s->aa_df);
   free(s->node_weight);
   free(s->elem_penr);
-  free(s->fixed_step);
-  free(s->fixed_step_value);
   free(s->elem_active);
   free(s->node_active);
   free(s->elem_K);
@@ -783,10 +911,20 @@ static const double *external_force(struct pfem2 *s)
   return f;
 }
 
+/* [Pa] pressure of the air at rest beyond the band at x */
+static double air_pressure(const struct pfem2 *s, const double *x)
+{
+  double p = s->p_ref;
+  for (int d = 0; d < s->dim; d++)
+    p += s->density[PFEM2_AIR] * s->gravity[d] * (x[d] - s->x_ref[d]);
+  return p;
+}
+
 /* The elements solved this step: those holding rockfill and air_layers
  * layers of air elements around them (node neighbours).  The nodes of no
- * solved element are held at u = 0, p = 0. */
-static void mark_active(struct pfem2 *s, const double *phase)
+ * solved element are held at rest at the air's pressure.  A band that
+ * left the analysed region, or fills too little of it, gets a new one. */
+static int mark_active(struct pfem2 *s, const double *phase)
 {
   const struct breach_mesh *m = s->mesh;
   const int nv = s->nv, B = s->dim + 1;
@@ -813,18 +951,27 @@ static void mark_active(struct pfem2 *s, const double *phase)
     if (!grew) break;
   }
   breach_idx n_active = 0;
-  for (breach_idx e = 0; e < m->n_elems; e++) n_active += s->elem_active[e] != 0;
-  s->solved_share = m->n_elems ? (double)n_active / (double)m->n_elems : 1.0;
-  const size_t nd = (size_t)m->n_nodes * (size_t)B;
-  memcpy(s->fixed_step, s->fixed, nd);
-  memcpy(s->fixed_step_value, s->fixed_value, nd * sizeof *s->fixed_value);
-  for (breach_idx n = 0; n < m->n_nodes; n++) {
-    if (s->node_active[n] || s->air_layers < 0) continue;
-    for (int k = 0; k < B; k++) {
-      s->fixed_step[(size_t)n * (size_t)B + (size_t)k] = 1;
-      s->fixed_step_value[(size_t)n * (size_t)B + (size_t)k] = 0.0;
-    }
+  bool outside = false;
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    n_active += s->elem_active[e] != 0;
+    outside = outside || (s->elem_active[e] && s->elem_slot[e] < 0);
   }
+  s->solved_share = m->n_elems ? (double)n_active / (double)m->n_elems : 1.0;
+  if (s->air_layers >= 0 &&
+      (outside || !s->A ||
+       (double)n_active < PFEM2_REGION_MIN_FILL * (double)s->reg_elems))
+    BREACH_CALL(region_build(s));
+  for (breach_idx j = 0; j < s->reg_nodes; j++) {
+    const breach_idx n = s->node_global[j];
+    const size_t r = (size_t)j * (size_t)B, g = (size_t)n * (size_t)B;
+    const bool solved = s->node_active[n] || s->air_layers < 0;
+    for (int k = 0; k < B; k++) {
+      s->fixed_step[r + (size_t)k] = solved ? s->fixed[g + (size_t)k] : 1;
+      s->fixed_step_value[r + (size_t)k] = solved ? s->fixed_value[g + (size_t)k] : 0.0;
+    }
+    if (!solved) s->fixed_step_value[r + (size_t)s->dim] = air_pressure(s, node_x(m, n));
+  }
+  return BREACH_OK;
 }
 
 /* The band's edge (faces between a solved and an unsolved element) is
@@ -838,7 +985,6 @@ static void band_edge_traction(struct pfem2 *s, double *rhs)
 {
   const struct breach_mesh *m = s->mesh;
   const int dim = s->dim, nv = s->nv, B = dim + 1;
-  const double rho = s->density[PFEM2_AIR];
   for (breach_idx e = 0; e < m->n_elems; e++) {
     if (!s->elem_active[e]) continue;
     const breach_idx *c = elem_nodes(m, e);
@@ -878,15 +1024,14 @@ static void band_edge_traction(struct pfem2 *s, double *rhs)
       for (int d = 0; d < dim; d++) nrm[d] *= (out < 0 ? -1.0 : 1.0) / len;
       double ph[3], sum = 0;
       for (int j = 0; j < dim; j++) {
-        ph[j] = s->p_ref;
-        for (int d = 0; d < dim; d++)
-          ph[j] += rho * s->gravity[d] * (node_x(m, fn[j])[d] - s->x_ref[d]);
+        ph[j] = air_pressure(s, node_x(m, fn[j]));
         sum += ph[j];
       }
       /* int N_a p_h over a face of dim vertices: A (sum + p_a) / (dim (dim + 1)) */
       for (int j = 0; j < dim; j++) {
         const double load = area * (sum + ph[j]) / (dim * (dim + 1));
-        for (int d = 0; d < dim; d++) rhs[(size_t)fn[j] * (size_t)B + (size_t)d] -= load * nrm[d];
+        const size_t r = (size_t)s->node_local[fn[j]] * (size_t)B;
+        for (int d = 0; d < dim; d++) rhs[r + (size_t)d] -= load * nrm[d];
       }
     }
   }
@@ -904,7 +1049,7 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
   const double *pi = breach_field_data(s->f_residual, 0);
   breach_timer_start(s->t_assemble);
   breach_csr_zero(s->A);
-  memset(s->rhs, 0, (size_t)m->n_nodes * (size_t)B * sizeof *s->rhs);
+  memset(s->lrhs, 0, (size_t)s->reg_nodes * (size_t)B * sizeof *s->lrhs);
   for (breach_idx e0 = 0; e0 < m->n_elems; e0 += PFEM2_ASSEMBLY_CHUNK) {
     const breach_idx e1 = e0 + PFEM2_ASSEMBLY_CHUNK < m->n_elems
                               ? e0 + PFEM2_ASSEMBLY_CHUNK : m->n_elems;
@@ -917,17 +1062,19 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
     }
     for (breach_idx e = e0; e < e1; e++) {
       if (!s->elem_active[e]) continue;
-      breach_csr_scatter(s->A, s->map, e, s->elem_K + (size_t)(e - e0) * MM);
-      const breach_idx *c = elem_nodes(m, e);
+      const breach_idx slot = s->elem_slot[e];
+      breach_csr_scatter(s->A, s->map, slot, s->elem_K + (size_t)(e - e0) * MM);
+      const breach_idx *c = s->reg_conn + (size_t)slot * (size_t)nv;
       const double *fe = s->elem_f + (size_t)(e - e0) * (size_t)M;
       for (int a = 0; a < nv; a++)
-        for (int k = 0; k < B; k++) s->rhs[(size_t)c[a] * (size_t)B + (size_t)k] += fe[a * B + k];
+        for (int k = 0; k < B; k++) s->lrhs[(size_t)c[a] * (size_t)B + (size_t)k] += fe[a * B + k];
     }
   }
-  if (s->air_layers >= 0) band_edge_traction(s, s->rhs);
-  for (breach_idx n = 0; n < m->n_nodes; n++) {
+  if (s->air_layers >= 0) band_edge_traction(s, s->lrhs);
+  for (breach_idx j = 0; j < s->reg_nodes; j++) {
+    const breach_idx n = s->node_global[j];
     const double *nn = s->slip_nn + (size_t)n * (size_t)(dim * dim);
-    const breach_idx *pos = s->diag_pos + (size_t)n * (size_t)(dim * dim);
+    const breach_idx *pos = s->diag_pos + (size_t)j * (size_t)(dim * dim);
     double big = 0, any = 0;
     for (int a = 0; a < dim; a++) {
       big = fmax(big, fabs(s->A->val[pos[a * dim + a]]));
@@ -937,14 +1084,26 @@ static int assemble_and_solve(struct pfem2 *s, double dt, const double *phase,
     for (int k = 0; k < dim * dim; k++) s->A->val[pos[k]] += SLIP_PENALTY * big * nn[k];
   }
   int rc = breach_csr_dirichlet(s->ctx, s->A, s->fixed_step,
-                                s->fixed_step_value, s->rhs);
+                                s->fixed_step_value, s->lrhs);
   breach_timer_stop(s->t_assemble);
   BREACH_CALL(rc);
   breach_timer_start(s->t_solve);
   rc = breach_solver_factor(s->solver, s->A);
-  if (!rc) rc = breach_solver_solve(s->solver, s->rhs, s->rhs);
+  if (!rc) rc = breach_solver_solve(s->solver, s->lrhs, s->lrhs);
   breach_timer_stop(s->t_solve);
-  return rc;
+  BREACH_CALL(rc);
+  /* the new iterate on the whole mesh: the air beyond the region at rest */
+  for (breach_idx n = 0; n < m->n_nodes; n++) {
+    double *x = s->rhs + (size_t)n * (size_t)B;
+    const breach_idx j = s->node_local[n];
+    if (j >= 0) {
+      memcpy(x, s->lrhs + (size_t)j * (size_t)B, (size_t)B * sizeof *x);
+    } else {
+      for (int d = 0; d < dim; d++) x[d] = 0.0;
+      x[dim] = air_pressure(s, node_x(m, n));
+    }
+  }
+  return BREACH_OK;
 }
 
 /* The condensed enrichment value of every cut element, for the pressure
@@ -988,7 +1147,7 @@ int pfem2_solve_step(struct pfem2 *s, double t, double dt)
     s->sol[n * B + (size_t)dim] = p[n];
   }
   const double *fext = external_force(s);
-  mark_active(s, phase);
+  BREACH_CALL(mark_active(s, phase));
   double g = 0, hmin = INFINITY;
   for (int d = 0; d < dim; d++) g += s->gravity[d] * s->gravity[d];
   for (breach_idx e = 0; e < m->n_elems; e++) hmin = fmin(hmin, m->elem_hmin[e]);

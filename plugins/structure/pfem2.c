@@ -69,16 +69,21 @@ static const struct breach_param pfem2_params[] = {
    "nonlinear iterations per step before the step is retried smaller; the "
    "first step from rest of a steep face needs 21 to 25 (phi >= 40 deg, "
    "0.05 m settlement mesh), and a smaller step does not help it"},
+  {"max_speed", BREACH_PARAM_DOUBLE, "m/s", "0", 0, INFINITY, 0, NULL, 0,
+   "largest rockfill speed (nodes and particles) of an accepted step: a "
+   "step beyond it has diverged and stops the run; 0: ten times the "
+   "free-fall speed over the mesh's extent along gravity"},
   {"max_failures", BREACH_PARAM_INT, NULL, "4", 1, 100, 0, NULL, 0,
    "consecutive unconverged attempts of one step before the run stops"},
   {"pic", BREACH_PARAM_DOUBLE, "1", "0.05", 0, 1, 0, NULL, 0,
    "share of the PIC update in the particle velocity (0: pure FLIP as the "
    "reference); a little damps particle noise FLIP never dissipates"},
-  {"air_layers", BREACH_PARAM_INT, NULL, "-1", -1, 1000000, 0, NULL, 0,
+  {"air_layers", BREACH_PARAM_INT, NULL, "3", -1, 1000000, 0, NULL, 0,
    "layers of air elements solved around the rockfill, the air beyond held "
    "at rest (the band's edge carries its hydrostatic pressure from the "
    "first fixed pressure of boundaries); -1: every element, as the "
-   "reference"},
+   "reference (the settlement's slope within 1 deg of it, 3-4 times "
+   "faster on the 0.02 m mesh)"},
   {"reseed", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "refill elements the flow leaves with too few particles"},
   {"volume_correction", BREACH_PARAM_BOOL, NULL, "false", 0, 0, 0, NULL, 0,
@@ -211,6 +216,7 @@ static int pfem2_create(void *state, const struct breach_env *env)
   s->anderson_depth = (int)breach_param_int(p, "anderson_depth");
   s->retry_anderson_depth = (int)breach_param_int(p, "retry_anderson_depth");
   s->max_failures = (int)breach_param_int(p, "max_failures");
+  s->max_speed = breach_param_double(p, "max_speed");
   s->pic = breach_param_double(p, "pic");
   s->reseed = breach_param_bool(p, "reseed");
   s->air_layers = (int)breach_param_int(p, "air_layers");
@@ -255,6 +261,79 @@ static int pfem2_create(void *state, const struct breach_env *env)
                  "stabilisation)");
 }
 
+/* [1] the default speed bound over the free-fall speed sqrt(2 |g| L)
+ * across the mesh's extent L along gravity: a rockfill parcel that kept
+ * all the energy it released could reach that speed once; ten times it
+ * (a hundred times the energy per unit mass) leaves room for the pressure
+ * concentrating energy in a small part and for the water's drag, while a
+ * step that diverged (speeds growing by orders of magnitude) is caught
+ * before its Courant step has crawled to nothing */
+#define RUNAWAY_FACTOR 10.0
+
+static double free_fall_bound(const struct pfem2 *s)
+{
+  const struct breach_mesh *m = s->mesh;
+  double g = 0, lo = INFINITY, hi = -INFINITY;
+  for (int d = 0; d < s->dim; d++) g += s->gravity[d] * s->gravity[d];
+  g = sqrt(g);
+  if (!(g > 0)) return INFINITY;
+  for (breach_idx n = 0; n < m->n_nodes; n++) {
+    double z = 0;
+    for (int d = 0; d < s->dim; d++) z -= node_x(m, n)[d] * s->gravity[d] / g;
+    lo = fmin(lo, z);
+    hi = fmax(hi, z);
+  }
+  return RUNAWAY_FACTOR * sqrt(2.0 * g * fmax(hi - lo, 0.0));
+}
+
+/* A step whose rockfill (a node of negative phase or a rockfill particle)
+ * moves faster than max_speed has diverged, and the run stops naming the
+ * particle or node, with the last accepted step kept.  It is not retried
+ * smaller: a speed that grew by orders of magnitude is an instability of
+ * the state, and a retry that accepts the steps just below the bound only
+ * shrinks the step towards zero (measured on the collapse with a bound
+ * below its speed: the steps shrank geometrically). */
+static int check_runaway(struct pfem2 *s, double t, double dt)
+{
+  const int dim = s->dim;
+  const double *u = breach_field_data(s->f_rock_velocity, 0);
+  const double *phase = breach_field_data(s->f_rock_phase, 0);
+  double worst = 0;
+  breach_idx at = -1;
+  bool particle = false;
+  for (breach_idx i = 0; i < s->p.n; i++) {
+    if (!(s->p.phase[i] < 0)) continue;
+    double v = 0;
+    for (int d = 0; d < dim; d++) v += s->p.v[(size_t)i * (size_t)dim + (size_t)d] * s->p.v[(size_t)i * (size_t)dim + (size_t)d];
+    if (!(v <= worst)) {
+      worst = v;
+      at = i;
+      particle = true;
+    }
+  }
+  for (breach_idx n = 0; n < s->mesh->n_nodes; n++) {
+    if (!(phase[n] < 0)) continue;
+    double v = 0;
+    for (int d = 0; d < dim; d++) v += u[(size_t)n * (size_t)dim + (size_t)d] * u[(size_t)n * (size_t)dim + (size_t)d];
+    if (!(v <= worst)) {
+      worst = v;
+      at = n;
+      particle = false;
+    }
+  }
+  worst = sqrt(worst);
+  if (worst <= s->max_speed) return BREACH_OK;
+  const double *x = particle ? s->p.x + (size_t)at * (size_t)dim : node_x(s->mesh, at);
+  char where[96];
+  if (dim == 2) snprintf(where, sizeof where, "%.4g, %.4g", x[0], x[1]);
+  else snprintf(where, sizeof where, "%.4g, %.4g, %.4g", x[0], x[1], x[2]);
+  return BREACH_ERROR(s->ctx, BREACH_ERR_SOLVER, "%s: the step diverged at "
+                      "t = %g s (dt = %g s): rockfill %s %ld at (%s) m moves "
+                      "at %.3g m/s, above max_speed %.3g m/s", s->env->name,
+                      t, dt, particle ? "particle" : "node", (long)at, where,
+                      worst, s->max_speed);
+}
+
 static int pfem2_init(void *state, double t0)
 {
   struct pfem2 *s = state;
@@ -283,6 +362,7 @@ static int pfem2_init(void *state, double t0)
          (size_t)m->n_nodes * (size_t)dim * sizeof *s->node_vel);
   s->rock_volume0 = s->rock_volume = pfem2_rock_volume(s, phase);
   BREACH_CALL(pfem2_solve_setup(s));
+  if (!(s->max_speed > 0)) s->max_speed = free_fall_bound(s);
 
   char name[256];
   snprintf(name, sizeof name, "%s", s->env->name);
@@ -379,6 +459,7 @@ static int pfem2_advance(void *state, double t, double dt)
   if (!rc) pfem2_solve_project_residual(s, dt);
   s->rock_volume = pfem2_rock_volume(s, phase);
   breach_timer_stop(s->t_update);
+  if (!rc) rc = check_runaway(s, t, dt);
   return rc;
 }
 
@@ -476,12 +557,14 @@ static void pfem2_report(void *state)
   breach_log(s->ctx, BREACH_LOG_INFO, s->env->name, "%ld steps, %.2f "
              "nonlinear iterations per step, %ld particles, %ld reseeded, %ld "
              "removed, rockfill volume %.6g (%+.3f %% of the initial), "
-             "%.1f %% of the elements solved on average", s->steps,
+             "%.1f %% of the elements solved on average, %ld symbolic "
+             "analyses of the solved region", s->steps,
              s->steps ? (double)s->total_iterations / (double)s->steps : 0.0,
              (long)breach_fields_particle_count(s->env->fields), s->reseeded,
              s->removed, s->rock_volume,
              s->rock_volume0 > 0 ? 100.0 * (s->rock_volume / s->rock_volume0 - 1.0) : 0.0,
-             s->steps ? 100.0 * s->solved_sum / (double)s->steps : 100.0);
+             s->steps ? 100.0 * s->solved_sum / (double)s->steps : 100.0,
+             s->analyses);
 }
 
 static void pfem2_destroy(void *state)

@@ -120,11 +120,24 @@ struct pfem2 {
   double *rhs, *sol, *prev; /* n_nodes * (dim + 1) */
   unsigned char *fixed;     /* per dof: Dirichlet from the scene */
   double *fixed_value;
-  unsigned char *fixed_step;/* per dof: the scene's and the inactive nodes' */
+  /* The linear system lives on the analysed region: the band grown by
+   * PFEM2_REGION_MARGIN layers (every element with air_layers = -1), its
+   * nodes numbered locally; A, map, solver, diag_pos, fixed_step and lrhs
+   * are local to it and rebuilt when the band leaves it. */
+  breach_idx reg_nodes, reg_elems;
+  breach_idx *node_local;   /* n_nodes: local number or -1 */
+  breach_idx *node_global;  /* reg_nodes */
+  breach_idx *elem_slot;    /* n_elems: slot of the element in map or -1 */
+  breach_idx *reg_conn;     /* reg_elems * nv local node numbers */
+  breach_idx *reg_ptr, *reg_adj; /* local node graph */
+  long analyses;            /* symbolic analyses of a region */
+  double *lrhs;             /* reg_nodes * (dim + 1) */
+  unsigned char *fixed_step;/* local dof: the scene's and the unsolved nodes' */
   double *fixed_step_value;
   unsigned char *elem_active; /* n_elems: solved this step (the air band) */
   unsigned char *node_active; /* n_nodes */
   int air_layers;           /* air elements solved around the rockfill */
+  double max_speed;         /* [m/s] rockfill speed of a diverged step */
   double solved_share;      /* [1] elements solved in the last step */
   double p_ref, x_ref[3];   /* [Pa], [m] a fixed pressure of the scene: the
                                reference of the air at rest beyond the band */

@@ -3,12 +3,18 @@
  * 1-3 % at every step size (docs/theory-pfem2.md, Parameters), so the step
  * is retried with Anderson mixing (retry_anderson_depth, default 3), which
  * converges.  Without it (retry_anderson_depth: 0) the run must stop with
- * the one-line non-convergence error naming the time. */
+ * the one-line non-convergence error naming the time.  And a step whose
+ * rockfill moves faster than max_speed has diverged: with a bound the
+ * collapse must pass (RUNAWAY_SPEED) the run stops, after its retries,
+ * with the one-line divergence error naming the time and the place. */
 #include "pfem2-slope.h"
 
 #define RETRY_H 0.02        /* [m] the finest settlement mesh */
 #define RETRY_PHI 47.0      /* [deg] */
 #define RETRY_END 0.01      /* [s] one dt_max: the first steps from rest */
+#define RUNAWAY_H 0.1       /* [m] coarse mesh */
+#define RUNAWAY_END 0.5     /* [s] the face falls at up to 2.5 m/s by then */
+#define RUNAWAY_SPEED 0.5   /* [m/s] below the collapse's speed */
 
 static int run_first(breach_ctx *ctx, const char *name, const char *extra,
                      long *steps, long *rejected)
@@ -42,6 +48,19 @@ int main(void)
   T_ERR(ctx, run_first(ctx, "picard", "      retry_anderson_depth: 0\n",
                        &steps, &rejected),
         BREACH_ERR_SOLVER, "nonlinear iteration did not converge at t = 0 s");
+
+  char text[4600];
+  const struct slope_case sc = {2, RUNAWAY_H, 30.0, RUNAWAY_END, 0.0,
+                                SLOPE_MU_S, NULL};
+  slope_scene(&sc, RUNAWAY_END, text, sizeof text - 128);
+  char extra[64];
+  snprintf(extra, sizeof extra, "      max_speed: %g\n", RUNAWAY_SPEED);
+  strcat(text, extra);
+  breach_run *run = NULL;
+  int rc = t_try_scene(ctx, "runaway", text, true, &run);
+  T_CHECK(strstr(breach_error_message(ctx), "above max_speed 0.5 m/s") != NULL);
+  T_ERR(ctx, rc, BREACH_ERR_SOLVER, "the step diverged at t = ");
+  breach_run_destroy(&run);
   breach_ctx_destroy(&ctx);
   return t_done("pfem2-retry");
 }

@@ -72,14 +72,14 @@ static void tank(breach_ctx *ctx)
   char text[4096];
   const double H = TANK_H, T = TANK_TOP;
   snprintf(text, sizeof text, scene_fmt, TANK_SIZE, H, H, H, H, T, T, T, T, T,
-           T, TANK_END / 2, "", TANK_END / 2);
+           T, TANK_END / 2, "      air_layers: -1\n", TANK_END / 2);
   double wall1 = 0, wall2 = 0;
   breach_run *run = pfem2_run(ctx, "tank-half", text, &wall1);
   if (!run) return;
   double spread1, p1 = bottom_pressure(run, &spread1);
   breach_run_destroy(&run);
   snprintf(text, sizeof text, scene_fmt, TANK_SIZE, H, H, H, H, T, T, T, T, T,
-           T, TANK_END, "", TANK_END / 2);
+           T, TANK_END, "      air_layers: -1\n", TANK_END / 2);
   run = pfem2_run(ctx, "tank", text, &wall2);
   if (!run) return;
   double spread2, p2 = bottom_pressure(run, &spread2);
