@@ -69,6 +69,95 @@ static void row_header(void)
          "it/step", "angle", "error", "ms/it/1k el", "volume %");
 }
 
+/* The flowing surface layer's kinematics (docs/theory-pfem2.md, "The
+ * extension of the collapsing surface"): in the rockfill elements within
+ * KIN_DEPTH of the surface whose strain rate is above KIN_YIELDED, with n
+ * the outward normal of the rockfill (the phase gradient) and s the
+ * downslope tangent, the rate of extension along the surface over the
+ * rate of shear, r = D_ss / D_sn, and the friction the yielded element
+ * mobilises on the plane parallel to the surface: at yield the stress is
+ * -p I + p tan(phi) 2 D / gamma_dot, so
+ *     tan(phi_eff) = tan(phi) 2 |D_sn| / gamma_dot
+ *                    / (1 + tan(phi) 2 D_ss / gamma_dot),
+ * which is tan(phi) in simple shear (D_ss = 0) and less under extension. */
+#define KIN_DEPTH 0.5       /* [1] of the phase band: about one element */
+#define KIN_YIELDED 0.05    /* [1/s] strain rate of a yielded element (a
+                               standing slope creeps at 1e-5 to 1e-3) */
+
+static void kinematics_row(breach_ctx *ctx, double h, double phi, double t)
+{
+  char text[4096], name[96];
+  const struct slope_case sc = {2, h, phi, t, 0.0, SLOPE_MU_S, NULL};
+  slope_scene(&sc, t, text, sizeof text);
+  snprintf(name, sizeof name, "kinematics-h%g-phi%g-t%g", h, phi, t);
+  double wall;
+  breach_run *run = pfem2_run(ctx, name, text, &wall);
+  if (!run) return;
+  const struct breach_mesh *m = run->mesh;
+  const double *u = pfem2_field(run, "rock_velocity");
+  const double *ph = pfem2_field(run, "rock_phase");
+  const double tp = tan(phi * M_PI / 180);
+  double w = 0, wr = 0, wphi = 0, wbeta = 0;
+  long n = 0;
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    const breach_idx *c = m->elem + 3 * e;
+    double x[3][2], f[3], v[3][2];
+    bool rock = true, near = false;
+    for (int k = 0; k < 3; k++) {
+      f[k] = ph[c[k]];
+      rock = rock && f[k] < 0;
+      near = near || f[k] > -KIN_DEPTH;
+      for (int d = 0; d < 2; d++) {
+        x[k][d] = m->x[2 * c[k] + d];
+        v[k][d] = u[2 * c[k] + d];
+      }
+    }
+    if (!rock || !near) continue;
+    /* P1 gradients */
+    const double ax = x[1][0] - x[0][0], ay = x[1][1] - x[0][1];
+    const double bx = x[2][0] - x[0][0], by = x[2][1] - x[0][1];
+    const double det = ax * by - ay * bx;
+    double gf[2], G[2][2];
+    gf[0] = ((f[1] - f[0]) * by - (f[2] - f[0]) * ay) / det;
+    gf[1] = ((f[2] - f[0]) * ax - (f[1] - f[0]) * bx) / det;
+    for (int i = 0; i < 2; i++) {
+      G[i][0] = ((v[1][i] - v[0][i]) * by - (v[2][i] - v[0][i]) * ay) / det;
+      G[i][1] = ((v[2][i] - v[0][i]) * ax - (v[1][i] - v[0][i]) * bx) / det;
+    }
+    const double gn = hypot(gf[0], gf[1]);
+    if (!(gn > 0)) continue;
+    const double nn[2] = {gf[0] / gn, gf[1] / gn};
+    double sv[2] = {nn[1], -nn[0]};
+    if (sv[1] > 0) sv[0] = -sv[0], sv[1] = -sv[1]; /* downslope */
+    double D[2][2], dd = 0;
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) {
+        D[i][j] = 0.5 * (G[i][j] + G[j][i]);
+        dd += D[i][j] * D[i][j];
+      }
+    const double gdot = sqrt(2 * dd);
+    if (gdot < KIN_YIELDED) continue;
+    double dss = 0, dsn = 0;
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) {
+        dss += sv[i] * D[i][j] * sv[j];
+        dsn += sv[i] * D[i][j] * nn[j];
+      }
+    const double te = tp * 2 * fabs(dsn) / gdot / (1 + tp * 2 * dss / gdot);
+    const double area = 0.5 * fabs(det);
+    w += area;
+    wr += area * dss / fabs(dsn);
+    wphi += area * atan(te) * 180 / M_PI;
+    wbeta += area * atan(fabs(nn[0] / nn[1])) * 180 / M_PI;
+    n++;
+  }
+  printf("%6.2f %6g %6.2f %8.2f %9ld %8.3f %8.1f %8.1f %8.1f\n", h, phi, t,
+         wall, n, w > 0 ? wr / w : NAN, w > 0 ? wphi / w : NAN,
+         w > 0 ? wbeta / w : NAN, slope_angle(run, 2, h));
+  fflush(stdout);
+  breach_run_destroy(&run);
+}
+
 int main(int argc, char **argv)
 {
   breach_ctx *ctx = t_ctx();
@@ -80,6 +169,15 @@ int main(int argc, char **argv)
                                   argc > 7 ? argv[7] : NULL};
     row_header();
     row_case(ctx, &sc);
+    breach_ctx_destroy(&ctx);
+    return t_done("bench-pfem2");
+  }
+  /* bench pfem2 kinematics H PHI T...: the surface layer at times T */
+  if (argc >= 5 && !strcmp(argv[1], "kinematics")) {
+    printf("%6s %6s %6s %8s %9s %8s %8s %8s %8s\n", "h [m]", "phi", "t [s]",
+           "wall [s]", "yielded", "r", "phi_eff", "beta", "slope");
+    for (int k = 4; k < argc; k++)
+      kinematics_row(ctx, atof(argv[2]), atof(argv[3]), atof(argv[k]));
     breach_ctx_destroy(&ctx);
     return t_done("bench-pfem2");
   }
