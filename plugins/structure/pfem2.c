@@ -286,8 +286,8 @@ static double free_fall_bound(const struct pfem2 *s)
   return RUNAWAY_FACTOR * sqrt(2.0 * g * fmax(hi - lo, 0.0));
 }
 
-/* A step whose rockfill (a node of negative phase or a rockfill particle)
- * moves faster than max_speed has diverged, and the run stops naming the
+/* A step whose rockfill (a node of negative phase, or a rockfill particle
+ * in an element with one) moves faster than max_speed has diverged, and the run stops naming the
  * particle or node, with the last accepted step kept.  It is not retried
  * smaller: a speed that grew by orders of magnitude is an instability of
  * the state, and a retry that accepts the steps just below the bound only
@@ -302,7 +302,14 @@ static int check_runaway(struct pfem2 *s, double t, double dt)
   breach_idx at = -1;
   bool particle = false;
   for (breach_idx i = 0; i < s->p.n; i++) {
-    if (!(s->p.phase[i] < 0)) continue;
+    if (!(s->p.phase[i] < 0) || !(s->p.elem[i] >= 0)) continue;
+    /* a rockfill particle the air carried off, in an element with no
+     * rockfill node, is no rockfill the level set sees: it moves with the
+     * air, which may be fast */
+    const breach_idx *c = elem_nodes(s->mesh, (breach_idx)s->p.elem[i]);
+    bool rock = false;
+    for (int k = 0; k < s->nv; k++) rock = rock || phase[c[k]] < 0;
+    if (!rock) continue;
     double v = 0;
     for (int d = 0; d < dim; d++) v += s->p.v[(size_t)i * (size_t)dim + (size_t)d] * s->p.v[(size_t)i * (size_t)dim + (size_t)d];
     if (!(v <= worst)) {
