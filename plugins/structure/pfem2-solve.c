@@ -420,12 +420,12 @@ static void region_free(struct pfem2 *s)
   s->reg_nodes = s->reg_elems = 0;
 }
 
-/* The region of the solved elements (elem_active) grown by
- * PFEM2_REGION_MARGIN layers: local numbering in global order, the node
- * graph of its elements, the matrix pattern, the scatter map and the
- * symbolic analysis.  Allocates: called when the band leaves the region,
- * as a remeshing would. */
-static int region_build(struct pfem2 *s)
+/* The region of the solved elements (elem_active) grown by `margin`
+ * layers: local numbering in global order, the node graph of its
+ * elements, the matrix pattern, the scatter map and the symbolic
+ * analysis.  Allocates: called when the band leaves the region, as a
+ * remeshing would. */
+static int region_build_margin(struct pfem2 *s, int margin)
 {
   const struct breach_mesh *m = s->mesh;
   const int dim = s->dim, nv = s->nv, B = dim + 1;
@@ -433,7 +433,7 @@ static int region_build(struct pfem2 *s)
   /* membership: elem_slot 0 (in) / -1, node_local 0 (marked) / -1 */
   for (breach_idx e = 0; e < m->n_elems; e++)
     if (s->elem_active[e]) s->elem_slot[e] = 0;
-  for (int layer = 0; layer < PFEM2_REGION_MARGIN; layer++) {
+  for (int layer = 0; layer < margin; layer++) {
     for (breach_idx e = 0; e < m->n_elems; e++)
       if (s->elem_slot[e] == 0)
         for (int k = 0; k < nv; k++) s->node_local[elem_nodes(m, e)[k]] = 0;
@@ -529,6 +529,43 @@ static int region_build(struct pfem2 *s)
    * 62 % of a settlement run.  The fields agree with KLU's to 1e-12
    * (relative, settlement at 0.05 m). */
   return breach_solver_create(s->ctx, BREACH_SOLVER_LDL, s->A, &s->solver);
+}
+
+static int region_build(struct pfem2 *s)
+{
+  return region_build_margin(s, PFEM2_REGION_MARGIN);
+}
+
+int pfem2_solve_save(const struct pfem2 *s, breach_checkpoint *cp)
+{
+  const breach_idx ne = s->mesh->n_elems;
+  unsigned char *mask = s->elem_active; /* scratch: rebuilt every step */
+  for (breach_idx e = 0; e < ne; e++) mask[e] = s->elem_slot[e] >= 0;
+  BREACH_CALL(breach_checkpoint_put(cp, "region", mask, (size_t)ne));
+  return breach_checkpoint_put(cp, "viscosity", s->elem_mu,
+                               (size_t)ne * sizeof *s->elem_mu);
+}
+
+int pfem2_solve_load(struct pfem2 *s, breach_checkpoint *cp)
+{
+  const breach_idx ne = s->mesh->n_elems;
+  size_t bytes = (size_t)ne * sizeof *s->elem_mu;
+  BREACH_CALL(breach_checkpoint_get(cp, "viscosity", s->elem_mu, &bytes));
+  BREACH_CHECK(bytes == (size_t)ne * sizeof *s->elem_mu, s->ctx,
+               BREACH_ERR_INPUT, "%s: checkpoint: the viscosity has %zu "
+               "bytes, the mesh needs %zu", s->env->name, bytes,
+               (size_t)ne * sizeof *s->elem_mu);
+  bytes = (size_t)ne;
+  BREACH_CALL(breach_checkpoint_get(cp, "region", s->elem_active, &bytes));
+  BREACH_CHECK(bytes == (size_t)ne, s->ctx, BREACH_ERR_INPUT, "%s: "
+               "checkpoint: the region has %zu elements, the mesh %ld",
+               s->env->name, bytes, (long)ne);
+  /* the start of the run's first two law evaluations is past */
+  s->start_pending = false;
+  if (s->air_layers < 0) return BREACH_OK; /* the mesh, analysed at setup */
+  bool any = false;
+  for (breach_idx e = 0; e < ne && !any; e++) any = s->elem_active[e] != 0;
+  return any ? region_build_margin(s, 0) : BREACH_OK;
 }
 
 int pfem2_solve_setup(struct pfem2 *s)

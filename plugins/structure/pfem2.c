@@ -536,7 +536,8 @@ static int pfem2_save(void *state, breach_checkpoint *cp)
   const double v[3] = {s->rock_volume0, s->rock_volume, s->solved_sum};
   const long c[4] = {s->steps, s->total_iterations, s->reseeded, s->removed};
   BREACH_CALL(breach_checkpoint_put(cp, "volume", v, sizeof v));
-  return breach_checkpoint_put(cp, "counters", c, sizeof c);
+  BREACH_CALL(breach_checkpoint_put(cp, "counters", c, sizeof c));
+  return pfem2_solve_save(s, cp);
 }
 
 static int pfem2_load(void *state, breach_checkpoint *cp)
@@ -555,7 +556,7 @@ static int pfem2_load(void *state, breach_checkpoint *cp)
   s->total_iterations = c[1];
   s->reseeded = c[2];
   s->removed = c[3];
-  return BREACH_OK;
+  return pfem2_solve_load(s, cp);
 }
 
 static void pfem2_report(void *state)

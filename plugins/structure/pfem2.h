@@ -268,6 +268,12 @@ double pfem2_rock_volume(const struct pfem2 *s, const double *phase);
 /* Pattern, scatter map, symbolic factorisation, boundary conditions. */
 int pfem2_solve_setup(struct pfem2 *s);
 void pfem2_solve_destroy(struct pfem2 *s);
+/* Save and restore what the implicit step carries from one step to the
+ * next besides the fields: the elements' apparent viscosity (the first
+ * iterate) and the analysed region (its element set), so that a restart
+ * continues the run bit for bit. */
+int pfem2_solve_save(const struct pfem2 *s, breach_checkpoint *cp);
+int pfem2_solve_load(struct pfem2 *s, breach_checkpoint *cp);
 /* The implicit step from the projected velocity node_vel and the phase;
  * writes rock_velocity and rock_pressure.  BREACH_RETRY when the
  * nonlinear iteration does not converge. */
