@@ -59,6 +59,15 @@ int main(void)
   snprintf(p, sizeof p, "%s      retry_anderson_depth: 21\n", good_params);
   T_ERR(ctx, try_scene(ctx, "retry-depth-big", p, false), BREACH_ERR_INPUT,
         "retry_anderson_depth");
+  snprintf(p, sizeof p, "%s      max_speed: -1\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "max-speed", p, false), BREACH_ERR_INPUT,
+        "max_speed");
+  snprintf(p, sizeof p, "%s      max_speed: 2 km\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "max-speed-unit", p, false), BREACH_ERR_INPUT,
+        "max_speed");
+  snprintf(p, sizeof p, "%s      air_layers: -2\n", good_params);
+  T_ERR(ctx, try_scene(ctx, "air-layers", p, false), BREACH_ERR_INPUT,
+        "air_layers");
   /* the friction angle's range is [0, 90): both ends and beyond */
   const double bad_phi[] = {90.0, -5.0};
   for (int k = 0; k < 2; k++) {
