@@ -539,9 +539,12 @@ static int region_build(struct pfem2 *s)
 int pfem2_solve_save(const struct pfem2 *s, breach_checkpoint *cp)
 {
   const breach_idx ne = s->mesh->n_elems;
-  unsigned char *mask = s->elem_active; /* scratch: rebuilt every step */
+  unsigned char *mask = malloc((size_t)ne + 1);
+  BREACH_CHECK(mask, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
   for (breach_idx e = 0; e < ne; e++) mask[e] = s->elem_slot[e] >= 0;
-  BREACH_CALL(breach_checkpoint_put(cp, "region", mask, (size_t)ne));
+  int rc = breach_checkpoint_put(cp, "region", mask, (size_t)ne);
+  free(mask);
+  BREACH_CALL(rc);
   return breach_checkpoint_put(cp, "viscosity", s->elem_mu,
                                (size_t)ne * sizeof *s->elem_mu);
 }
