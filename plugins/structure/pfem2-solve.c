@@ -462,9 +462,12 @@ static int region_build_margin(struct pfem2 *s, int margin)
   s->fixed_step = malloc((size_t)nn * (size_t)B);
   s->fixed_step_value = malloc((size_t)nn * (size_t)B * sizeof *s->fixed_step_value);
   breach_idx *stamp = malloc((size_t)(nn > 0 ? nn : 1) * sizeof *stamp);
-  BREACH_CHECK(s->node_global && s->reg_conn && s->reg_ptr && s->diag_pos &&
-               s->lrhs && s->fixed_step && s->fixed_step_value && stamp, s->ctx,
-               BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
+  if (!(s->node_global && s->reg_conn && s->reg_ptr && s->diag_pos &&
+        s->lrhs && s->fixed_step && s->fixed_step_value && stamp)) {
+    free(stamp);
+    return BREACH_ERROR(s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+                        s->env->name);
+  }
   for (breach_idx n = 0; n < m->n_nodes; n++)
     if (s->node_local[n] >= 0) s->node_global[s->node_local[n]] = n;
   for (breach_idx e = 0; e < m->n_elems; e++)
@@ -997,9 +1000,11 @@ static int mark_active(struct pfem2 *s, const double *phase)
     outside = outside || (s->elem_active[e] && s->elem_slot[e] < 0);
   }
   s->solved_share = m->n_elems ? (double)n_active / (double)m->n_elems : 1.0;
-  if (s->air_layers >= 0 &&
-      (outside || !s->A ||
-       (double)n_active < PFEM2_REGION_MIN_FILL * (double)s->reg_elems))
+  if (s->air_layers >= 0 && n_active == 0)
+    region_free(s); /* no rockfill: nothing is solved */
+  else if (s->air_layers >= 0 &&
+           (outside || !s->A ||
+            (double)n_active < PFEM2_REGION_MIN_FILL * (double)s->reg_elems))
     BREACH_CALL(region_build(s));
   for (breach_idx j = 0; j < s->reg_nodes; j++) {
     const breach_idx n = s->node_global[j];
@@ -1188,6 +1193,17 @@ int pfem2_solve_step(struct pfem2 *s, double t, double dt)
   }
   const double *fext = external_force(s);
   BREACH_CALL(mark_active(s, phase));
+  if (!s->A) {
+    /* no rockfill and only the band solved: all air, at rest */
+    for (size_t n = 0; n < nn; n++) {
+      for (int d = 0; d < dim; d++) u[n * (size_t)dim + (size_t)d] = 0.0;
+      p[n] = air_pressure(s, node_x(m, (breach_idx)n));
+    }
+    memset(s->elem_penr, 0, (size_t)m->n_elems * sizeof *s->elem_penr);
+    s->iterations = 0;
+    s->change = 0;
+    return BREACH_OK;
+  }
   double g = 0, hmin = INFINITY;
   for (int d = 0; d < dim; d++) g += s->gravity[d] * s->gravity[d];
   for (breach_idx e = 0; e < m->n_elems; e++) hmin = fmin(hmin, m->elem_hmin[e]);

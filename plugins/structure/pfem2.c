@@ -368,6 +368,14 @@ static int pfem2_init(void *state, double t0)
   memcpy(breach_field_data(s->f_rock_velocity, 0), s->node_vel,
          (size_t)m->n_nodes * (size_t)dim * sizeof *s->node_vel);
   s->rock_volume0 = s->rock_volume = pfem2_rock_volume(s, phase);
+  if (!(s->rock_volume0 > 0) && breach_param_given(s->env->params, "rockfill"))
+    breach_log(s->ctx, BREACH_LOG_WARN, s->env->name, "%s: rockfill marks "
+               "no part of the mesh: everything is air, at rest",
+               breach_snode_where(breach_param_node(s->env->params, "rockfill")));
+  else if (!(s->rock_volume0 > 0))
+    breach_log(s->ctx, BREACH_LOG_WARN, s->env->name, "%s: no rockfill is "
+               "given: everything is air, at rest",
+               breach_snode_where(s->env->node));
   BREACH_CALL(pfem2_solve_setup(s));
   if (!(s->max_speed > 0)) s->max_speed = free_fall_bound(s);
 

@@ -42,6 +42,12 @@ int main(void)
   breach_ctx *ctx = t_ctx();
   char p[2048];
   T_OK(ctx, try_scene(ctx, "good", good_params, true));
+  /* rockfill that marks nothing: a warning, and the air stays at rest
+   * (with the band nothing is solved) */
+  T_OK(ctx, try_scene(ctx, "no-rockfill",
+                      "      rockfill: {boxes: [{min: [3, 3], max: [4, 4]}]}\n"
+                      "      boundaries: [{name: walls, type: noslip}, "
+                      "{name: top, type: pressure}]\n", true));
 
   snprintf(p, sizeof p, "%s      rockfill_density: -1490\n", good_params);
   T_ERR(ctx, try_scene(ctx, "density", p, false), BREACH_ERR_INPUT,
