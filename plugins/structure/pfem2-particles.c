@@ -729,7 +729,9 @@ int pfem2_particles_setup(struct pfem2 *s)
   s->node_vel = calloc((size_t)m->n_nodes * (size_t)dim, sizeof *s->node_vel);
   s->node_h = calloc((size_t)m->n_nodes, sizeof *s->node_h);
   s->node_h_scratch = calloc((size_t)m->n_nodes, sizeof *s->node_h_scratch);
-  BREACH_CHECK(s->node_h_scratch && s->lattice && s->elem_ptr && s->elem_count && s->scratch &&
+  s->node_cut = calloc((size_t)m->n_nodes, 1);
+  s->cut_elems = calloc((size_t)m->n_elems + 1, sizeof *s->cut_elems);
+  BREACH_CHECK(s->cut_elems && s->node_cut && s->node_h_scratch && s->lattice && s->elem_ptr && s->elem_count && s->scratch &&
                s->elem_acc && s->node_vel && s->node_h, s->ctx,
                BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
   pfem2_lattice_build(dim, level, s->lattice);
@@ -752,6 +754,8 @@ void pfem2_particles_destroy(struct pfem2 *s)
   free(s->node_vel);
   free(s->node_h);
   free(s->node_h_scratch);
+  free(s->node_cut);
+  free(s->cut_elems);
 }
 
 void pfem2_particles_update(struct pfem2 *s, const double *u_new,

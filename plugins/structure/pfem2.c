@@ -87,9 +87,12 @@ static const struct breach_param pfem2_params[] = {
   {"reseed", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "refill elements the flow leaves with too few particles"},
   {"volume_correction", BREACH_PARAM_BOOL, NULL, "false", 0, 0, 0, NULL, 0,
-   "shift the projected phase by the constant that restores the initial "
-   "rockfill volume (at most a quarter of the phase range); off by default: "
-   "on the coarse settlement it moved the 40 deg slope from 37 to 32 deg"},
+   "shift the projected phase at the nodes of cut elements by the constant "
+   "that restores the initial rockfill volume (at most a quarter of the "
+   "phase range); off by default: it keeps the settlement's volume exactly "
+   "(without it 3-4 % are lost on the 0.02 m mesh, 9 % on 0.05 m, 20-33 % "
+   "on 0.10 m), but the still 3D tank with its surface on mesh nodes "
+   "drifts by 1.6 % in 0.5 s with it"},
   {"failure_threshold", BREACH_PARAM_DOUBLE, "m", "0.03504", 0, INFINITY,
    BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
    "displacement of a rockfill particle counted as failure (D50 of the "
@@ -422,22 +425,59 @@ static int pfem2_stable_dt(void *state, double t, double *dt)
 /* bisection steps for the shift: 2^-30 of the range */
 #define SHIFT_ITERATIONS 30
 
-/* Volume correction: phase - c with the constant c that gives the initial
- * rockfill volume (the projection smooths the colour function and
- * reseeding at the surface drifts; the particles keep their phase). */
+/* Volume correction: phase - c at the nodes of the cut elements, with the
+ * constant c that gives the initial rockfill volume (the projection
+ * smooths the colour function and reseeding at the surface drifts; the
+ * particles keep their phase).  Only the interface moves: air particles
+ * that the flow mixed carry small positive phases far from the rockfill,
+ * and a shift applied everywhere turned such nodes into rockfill (on the
+ * 0.05 m settlement a node at the box's top corner, which then fell at
+ * 40 m/s). */
 static void correct_volume(struct pfem2 *s, double *phase)
 {
-  const breach_idx n = s->mesh->n_nodes;
+  const struct breach_mesh *m = s->mesh;
+  const breach_idx n = m->n_nodes;
   double *trial = s->node_h_scratch;
+  unsigned char *cut = s->node_cut;
+  memset(cut, 0, (size_t)n);
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    const breach_idx *c = elem_nodes(m, e);
+    bool rock = false, air = false;
+    for (int k = 0; k < s->nv; k++) {
+      rock = rock || phase[c[k]] < 0;
+      air = air || phase[c[k]] >= 0;
+    }
+    if (rock && air)
+      for (int k = 0; k < s->nv; k++) cut[c[k]] = 1;
+  }
+  /* the elements the shift can change (a node on the interface) are
+   * summed per trial; the others once */
+  breach_idx *touched = s->cut_elems, n_touched = 0;
+  double fixed = 0, I[PFEM2_MAX_NV];
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    const breach_idx *c = elem_nodes(m, e);
+    bool any = false;
+    for (int k = 0; k < s->nv; k++) any = any || cut[c[k]];
+    if (any) touched[n_touched++] = e;
+    else fixed += pfem2_rock_part(m, e, phase, I);
+  }
   double lo = -MAX_PHASE_SHIFT, hi = MAX_PHASE_SHIFT;
+  memcpy(trial, phase, (size_t)n * sizeof *trial);
   for (int it = 0; it < SHIFT_ITERATIONS; it++) {
-    double c = 0.5 * (lo + hi);
-    for (breach_idx i = 0; i < n; i++) trial[i] = phase[i] - c;
-    if (pfem2_rock_volume(s, trial) < s->rock_volume0) lo = c;
+    double c = 0.5 * (lo + hi), vol = fixed;
+    for (breach_idx k = 0; k < n_touched; k++) {
+      const breach_idx *cn = elem_nodes(m, touched[k]);
+      for (int j = 0; j < s->nv; j++)
+        if (cut[cn[j]]) trial[cn[j]] = phase[cn[j]] - c;
+    }
+    for (breach_idx k = 0; k < n_touched; k++)
+      vol += pfem2_rock_part(m, touched[k], trial, I);
+    if (vol < s->rock_volume0) lo = c;
     else hi = c;
   }
   s->phase_shift = 0.5 * (lo + hi);
-  for (breach_idx i = 0; i < n; i++) phase[i] -= s->phase_shift;
+  for (breach_idx i = 0; i < n; i++)
+    if (cut[i]) phase[i] -= s->phase_shift;
 }
 
 static int pfem2_advance(void *state, double t, double dt)

@@ -107,6 +107,8 @@ struct pfem2 {
                                moments (also scratch of the solve) */
   double *node_h;           /* [m] n_nodes: length scale of the node's patch */
   double *node_h_scratch;   /* n_nodes: trial phase of the volume correction */
+  unsigned char *node_cut;  /* n_nodes: node of a cut element (the correction) */
+  breach_idx *cut_elems;    /* n_elems: elements with such a node */
   double substep;           /* [1] element fraction per convection sub-step */
   double *node_vel;         /* n_nodes * dim: projected particle velocity */
   double *lattice;          /* n_lattice * nv barycentric seed points */
