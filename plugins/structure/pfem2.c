@@ -86,13 +86,12 @@ static const struct breach_param pfem2_params[] = {
    "faster on the 0.02 m mesh)"},
   {"reseed", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "refill elements the flow leaves with too few particles"},
-  {"volume_correction", BREACH_PARAM_BOOL, NULL, "false", 0, 0, 0, NULL, 0,
+  {"volume_correction", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "shift the projected phase at the nodes of cut elements by the constant "
    "that restores the initial rockfill volume (at most a quarter of the "
-   "phase range); off by default: it keeps the settlement's volume exactly "
-   "(without it 3-4 % are lost on the 0.02 m mesh, 9 % on 0.05 m, 20-33 % "
-   "on 0.10 m), but the still 3D tank with its surface on mesh nodes "
-   "drifts by 1.6 % in 0.5 s with it"},
+   "phase range) when it deviates by more than 1e-9: without it the "
+   "settlement loses 3-4 % of its rockfill on the 0.02 m mesh, 9 % on "
+   "0.05 m and 20-33 % on 0.10 m"},
   {"failure_threshold", BREACH_PARAM_DOUBLE, "m", "0.03504", 0, INFINITY,
    BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
    "displacement of a rockfill particle counted as failure (D50 of the "
@@ -424,6 +423,12 @@ static int pfem2_stable_dt(void *state, double t, double *dt)
 #define MAX_PHASE_SHIFT 0.5
 /* bisection steps for the shift: 2^-30 of the range */
 #define SHIFT_ITERATIONS 30
+/* [1] relative volume deviation below which the phase is left alone: the
+ * volume of a rockfill at rest is kept to 1e-12 by the projection, and a
+ * shift found for a deviation at round-off (|c| ~ 2^-30) only flips the
+ * sign of nodes on the interface, which changes the cut elements; a
+ * flowing settlement loses 1e-4 to 1e-3 per step */
+#define VOLUME_DEVIATION_MIN 1e-9
 
 /* Volume correction: phase - c at the nodes of the cut elements, with the
  * constant c that gives the initial rockfill volume (the projection
@@ -439,6 +444,10 @@ static void correct_volume(struct pfem2 *s, double *phase)
   const breach_idx n = m->n_nodes;
   double *trial = s->node_h_scratch;
   unsigned char *cut = s->node_cut;
+  s->phase_shift = 0;
+  if (fabs(pfem2_rock_volume(s, phase) - s->rock_volume0) <=
+      VOLUME_DEVIATION_MIN * s->rock_volume0)
+    return;
   memset(cut, 0, (size_t)n);
   for (breach_idx e = 0; e < m->n_elems; e++) {
     const breach_idx *c = elem_nodes(m, e);
