@@ -49,57 +49,40 @@ int main(void)
                       "      boundaries: [{name: walls, type: noslip}, "
                       "{name: top, type: pressure}]\n", true));
 
-  snprintf(p, sizeof p, "%s      rockfill_density: -1490\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "density", p, false), BREACH_ERR_INPUT,
-        "density.yaml:19:25: pfem2: rockfill_density = -1490 must be > 0");
-  snprintf(p, sizeof p, "%s      air_viscosity: -1e-4\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "viscosity", p, false), BREACH_ERR_INPUT,
-        "air_viscosity");
-  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
-           "0.01, friction_deg: 95}\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "friction", p, false), BREACH_ERR_INPUT,
-        "friction_deg");
-  snprintf(p, sizeof p, "%s      retry_anderson_depth: -1\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "retry-depth", p, false), BREACH_ERR_INPUT,
-        "retry_anderson_depth");
-  snprintf(p, sizeof p, "%s      retry_anderson_depth: 21\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "retry-depth-big", p, false), BREACH_ERR_INPUT,
-        "retry_anderson_depth");
-  snprintf(p, sizeof p, "%s      max_speed: -1\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "max-speed", p, false), BREACH_ERR_INPUT,
-        "max_speed");
-  snprintf(p, sizeof p, "%s      max_speed: 2 km\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "max-speed-unit", p, false), BREACH_ERR_INPUT,
-        "max_speed");
-  snprintf(p, sizeof p, "%s      air_layers: -2\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "air-layers", p, false), BREACH_ERR_INPUT,
-        "air_layers");
-  /* the friction angle's range is [0, 90): both ends and beyond */
-  const double bad_phi[] = {90.0, -5.0};
-  for (int k = 0; k < 2; k++) {
-    snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
-             "0.01, friction_deg: %g}\n", good_params, bad_phi[k]);
-    T_ERR(ctx, try_scene(ctx, k ? "friction-neg" : "friction-90", p, false),
-          BREACH_ERR_INPUT, "friction_deg");
+  /* one bad parameter line appended to the good ones: the scene stops at
+   * it with the line's location and the parameter's name */
+  static const struct {
+    const char *name, *line, *needle;
+  } bad[] = {
+    {"density", "rockfill_density: -1490",
+     "density.yaml:19:25: pfem2: rockfill_density = -1490 must be > 0"},
+    {"viscosity", "air_viscosity: -1e-4", "air_viscosity"},
+    {"friction", "constitutive: {law: visco-rigid, viscosity: 0.01, "
+     "friction_deg: 95}", "friction_deg"},
+    /* the friction angle's range is [0, 90): both ends and beyond */
+    {"friction-90", "constitutive: {law: visco-rigid, viscosity: 0.01, "
+     "friction_deg: 90}", "friction_deg"},
+    {"friction-neg", "constitutive: {law: visco-rigid, viscosity: 0.01, "
+     "friction_deg: -5}", "friction_deg"},
+    {"retry-depth", "retry_anderson_depth: -1", "retry_anderson_depth"},
+    {"retry-depth-big", "retry_anderson_depth: 21", "retry_anderson_depth"},
+    {"max-speed", "max_speed: -1", "max_speed = -1 must be >= 0 m/s"},
+    {"max-speed-unit", "max_speed: 2 km", "max_speed: unit 'km'"},
+    {"air-layers", "air_layers: -2", "air_layers = -2 is outside"},
+    {"rock-viscosity", "rockfill_viscosity: -0.01", "rockfill_viscosity"},
+    {"air-density", "air_density: -1", "air_density"},
+    {"law-viscosity", "constitutive: {law: visco-rigid, viscosity: -0.01, "
+     "friction_deg: 30}", "viscosity"},
+    {"regularisation-neg", "constitutive: {law: visco-rigid, viscosity: "
+     "0.01, friction_deg: 30, regularisation: -100}", "regularisation"},
+    {"regularisation", "constitutive: {law: visco-rigid, viscosity: 0.01, "
+     "friction_deg: 30, regularisation: 0}", "regularisation"},
+  };
+  for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+    snprintf(p, sizeof p, "%s      %s\n", good_params, bad[k].line);
+    T_ERR(ctx, try_scene(ctx, bad[k].name, p, false), BREACH_ERR_INPUT,
+          bad[k].needle);
   }
-  snprintf(p, sizeof p, "%s      rockfill_viscosity: -0.01\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "rock-viscosity", p, false), BREACH_ERR_INPUT,
-        "rockfill_viscosity");
-  snprintf(p, sizeof p, "%s      air_density: -1\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "air-density", p, false), BREACH_ERR_INPUT,
-        "air_density");
-  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
-           "-0.01, friction_deg: 30}\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "law-viscosity", p, false), BREACH_ERR_INPUT,
-        "viscosity");
-  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
-           "0.01, friction_deg: 30, regularisation: -100}\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "regularisation-neg", p, false), BREACH_ERR_INPUT,
-        "regularisation");
-  snprintf(p, sizeof p, "%s      constitutive: {law: visco-rigid, viscosity: "
-           "0.01, friction_deg: 30, regularisation: 0}\n", good_params);
-  T_ERR(ctx, try_scene(ctx, "regularisation", p, false), BREACH_ERR_INPUT,
-        "regularisation");
   T_ERR(ctx, try_scene(ctx, "region",
                        "      rockfill: {regions: [dam]}\n"
                        "      boundaries: [{name: top, type: pressure}]\n", false),
