@@ -288,9 +288,17 @@ static double free_fall_bound(const struct pfem2 *s)
   return RUNAWAY_FACTOR * sqrt(2.0 * g * fmax(hi - lo, 0.0));
 }
 
+static inline double squared(const double *v, int dim)
+{
+  double s = 0;
+  for (int d = 0; d < dim; d++) s += v[d] * v[d];
+  return s;
+}
+
 /* A step whose rockfill (a node of negative phase, or a rockfill particle
- * in an element with one) moves faster than max_speed has diverged, and the run stops naming the
- * particle or node, with the last accepted step kept.  It is not retried
+ * in an element with one) moves faster than max_speed has diverged, and
+ * the run stops naming the particle or node, with the last accepted step
+ * kept.  It is not retried
  * smaller: a speed that grew by orders of magnitude is an instability of
  * the state, and a retry that accepts the steps just below the bound only
  * shrinks the step towards zero (measured on the collapse with a bound
@@ -312,9 +320,8 @@ static int check_runaway(struct pfem2 *s, double t, double dt)
     bool rock = false;
     for (int k = 0; k < s->nv; k++) rock = rock || phase[c[k]] < 0;
     if (!rock) continue;
-    double v = 0;
-    for (int d = 0; d < dim; d++) v += s->p.v[(size_t)i * (size_t)dim + (size_t)d] * s->p.v[(size_t)i * (size_t)dim + (size_t)d];
-    if (!(v <= worst)) {
+    const double v = squared(s->p.v + (size_t)i * (size_t)dim, dim);
+    if (!(v <= worst)) { /* a NaN is the worst */
       worst = v;
       at = i;
       particle = true;
@@ -322,8 +329,7 @@ static int check_runaway(struct pfem2 *s, double t, double dt)
   }
   for (breach_idx n = 0; n < s->mesh->n_nodes; n++) {
     if (!(phase[n] < 0)) continue;
-    double v = 0;
-    for (int d = 0; d < dim; d++) v += u[(size_t)n * (size_t)dim + (size_t)d] * u[(size_t)n * (size_t)dim + (size_t)d];
+    const double v = squared(u + (size_t)n * (size_t)dim, dim);
     if (!(v <= worst)) {
       worst = v;
       at = n;
