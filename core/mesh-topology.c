@@ -91,6 +91,18 @@ static double face_normal(const struct breach_mesh *m, const breach_idx *f,
   return sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
+double breach_mesh_face(const struct breach_mesh *mesh, breach_idx e, int k,
+                        breach_idx *nodes, double *normal)
+{
+  const int dim = mesh->dim;
+  const int *lf = local_face(dim, k);
+  for (int j = 0; j < dim; j++)
+    nodes[j] = mesh->elem[(size_t)e * (size_t)(dim + 1) + (size_t)lf[j]];
+  const double area = face_normal(mesh, nodes, normal);
+  for (int d = 0; d < dim && area > 0; d++) normal[d] /= area;
+  return area;
+}
+
 /* "5 8 9": the ids of n nodes as the source wrote them. */
 static const char *node_list(char *buf, size_t size,
                              const struct breach_mesh_source *src,

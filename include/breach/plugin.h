@@ -85,6 +85,13 @@ struct breach_mesh {
 /* Tag of the group called `name` with dimension dim (-1: any), or -1. */
 BREACH_EXPORT int breach_mesh_group_tag(const struct breach_mesh *mesh,
                                         const char *name, int dim);
+/* Face k of element e (the face opposite its local vertex k): its dim node
+ * ids in `nodes`, ordered so that the face's right-hand normal points out
+ * of e, its unit outward normal in `normal` (dim values); returns its
+ * measure (length in 2D, area in 3D) [m^(dim-1)].  Since ABI 1.1. */
+BREACH_EXPORT double breach_mesh_face(const struct breach_mesh *mesh,
+                                      breach_idx e, int k, breach_idx *nodes,
+                                      double *normal);
 /* Element containing x (dim coordinates), or -1 when outside the mesh.
  * hint: an element to start from (or -1).  bary (dim + 1 values, may be
  * NULL) receives the barycentric coordinates of x in that element. */

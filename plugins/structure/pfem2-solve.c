@@ -1032,42 +1032,12 @@ static void band_edge_traction(struct pfem2 *s, double *rhs)
   const int dim = s->dim, nv = s->nv, B = dim + 1;
   for (breach_idx e = 0; e < m->n_elems; e++) {
     if (!s->elem_active[e]) continue;
-    const breach_idx *c = elem_nodes(m, e);
     for (int k = 0; k < nv; k++) {
       breach_idx f = m->e2e[(size_t)e * (size_t)nv + (size_t)k];
       if (f < 0 || s->elem_active[f]) continue;
-      /* the face opposite vertex k: its dim nodes, normal away from k */
       breach_idx fn[3];
-      int q = 0;
-      for (int j = 0; j < nv; j++)
-        if (j != k) fn[q++] = c[j];
-      const double *x0 = node_x(m, fn[0]), *x1 = node_x(m, fn[1]), *xk = node_x(m, c[k]);
-      double nrm[3], area;
-      if (dim == 2) {
-        nrm[0] = x1[1] - x0[1];
-        nrm[1] = x0[0] - x1[0];
-        area = hypot(nrm[0], nrm[1]);
-      } else {
-        const double *x2 = node_x(m, fn[2]);
-        double a[3], b[3];
-        for (int d = 0; d < 3; d++) {
-          a[d] = x1[d] - x0[d];
-          b[d] = x2[d] - x0[d];
-        }
-        nrm[0] = a[1] * b[2] - a[2] * b[1];
-        nrm[1] = a[2] * b[0] - a[0] * b[2];
-        nrm[2] = a[0] * b[1] - a[1] * b[0];
-        area = 0.5 * sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-      }
-      double out = 0, len = 0;
-      for (int d = 0; d < dim; d++) {
-        out += nrm[d] * (x0[d] - xk[d]);
-        len += nrm[d] * nrm[d];
-      }
-      len = sqrt(len);
-      if (!(len > 0)) continue;
-      for (int d = 0; d < dim; d++) nrm[d] *= (out < 0 ? -1.0 : 1.0) / len;
-      double ph[3], sum = 0;
+      double nrm[3], ph[3], sum = 0;
+      const double area = breach_mesh_face(m, e, k, fn, nrm);
       for (int j = 0; j < dim; j++) {
         ph[j] = air_pressure(s, node_x(m, fn[j]));
         sum += ph[j];

@@ -50,7 +50,7 @@ done
 grep -q "ABI 2.0" "$tmp/plugins" || fail "breach plugins does not flag test-abi"
 "$breach" plugins -d ergun | grep -q "diameter\|porosity\|constant" ||
   fail "breach plugins -d ergun shows no parameters"
-"$breach" version | grep -q "plugin ABI 1.0" || fail "breach version"
+"$breach" version | grep -q "plugin ABI 1.1" || fail "breach version"
 "$breach" check "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" >/dev/null 2>&1 ||
   fail "breach check on the demo failed"
 for ex in dam-a1 dam-b1 settlement; do

@@ -78,6 +78,43 @@ static void check_e2e(const struct breach_mesh *m)
     }
 }
 
+/* breach_mesh_face: face k of e is the face opposite vertex k, its unit
+ * normal points away from that vertex, the measures of the faces weighted
+ * by their normals close (sum A n = 0 over a simplex), and a neighbour sees
+ * the shared face with the opposite normal and the same measure. */
+static void check_faces(const struct breach_mesh *m)
+{
+  const int dim = m->dim, nv = dim + 1;
+  for (breach_idx e = 0; e < m->n_elems; e++) {
+    double closure[3] = {0, 0, 0};
+    for (int k = 0; k < nv; k++) {
+      breach_idx fn[3];
+      double n[3], len = 0, away = 0;
+      const double a = breach_mesh_face(m, e, k, fn, n);
+      const breach_idx opp = m->elem[e * nv + k];
+      T_CHECK(a > 0);
+      for (int j = 0; j < dim; j++) T_CHECK(fn[j] != opp);
+      for (int d = 0; d < dim; d++) {
+        len += n[d] * n[d];
+        away += n[d] * (m->x[fn[0] * dim + d] - m->x[opp * dim + d]);
+        closure[d] += a * n[d];
+      }
+      T_CLOSE(len, 1.0, 1e-12);
+      T_CHECK(away > 0);
+      const breach_idx f = m->e2e[e * nv + k];
+      if (f < 0) continue;
+      for (int j = 0; j < nv; j++) {
+        if (m->e2e[f * nv + j] != e) continue;
+        breach_idx gn[3];
+        double g[3];
+        T_CLOSE(breach_mesh_face(m, f, j, gn, g), a, 1e-12);
+        for (int d = 0; d < dim; d++) T_CLOSE(g[d], -n[d], 1e-12);
+      }
+    }
+    for (int d = 0; d < dim; d++) T_CLOSE(closure[d], 0.0, 1e-12);
+  }
+}
+
 /* Outward normals: a step along the normal from the face centre leaves the
  * mesh, a step against it stays inside; n2n rows sorted and contain self. */
 static void check_boundary(const struct breach_mesh *m, double step)
@@ -118,6 +155,7 @@ static void test_square(breach_ctx *ctx)
   T_CHECK(edges == 16);
   T_CHECK(m->n2e_ptr[4 + 1] - m->n2e_ptr[4] == 6); /* centre node */
   check_e2e(m);
+  check_faces(m);
   check_boundary(m, 1e-3);
   double vol = 0, perim = 0;
   for (breach_idx e = 0; e < m->n_elems; e++) {
@@ -187,6 +225,7 @@ static void test_cube(breach_ctx *ctx)
   breach_idx edges = (m->n2n_ptr[m->n_nodes] - m->n_nodes) / 2;
   T_CHECK(edges == 12 + 6 + 1);
   check_e2e(m);
+  check_faces(m);
   check_boundary(m, 1e-3);
   double vol = 0, area = 0;
   for (breach_idx e = 0; e < m->n_elems; e++) vol += m->elem_volume[e];

@@ -50,7 +50,7 @@ int main(void)
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_MODULE, "nonexistent-solver", &p),
         BREACH_ERR_PLUGIN, "BREACH_PLUGIN_PATH");
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "test-abi", &p),
-        BREACH_ERR_ABI, "built for breach ABI 2.0; this kernel has ABI 1.0");
+        BREACH_ERR_ABI, "built for breach ABI 2.0; this kernel has ABI 1.1");
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "../x", &p),
         BREACH_ERR_INPUT, "bad resistance plugin name");
 
