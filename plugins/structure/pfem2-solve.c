@@ -508,8 +508,11 @@ static int region_build_margin(struct pfem2 *s, int margin)
     if (!pass) {
       s->reg_adj = malloc((size_t)(s->reg_ptr[nn] > 0 ? s->reg_ptr[nn] : 1) *
                           sizeof *s->reg_adj);
-      BREACH_CHECK(s->reg_adj, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-                   s->env->name);
+      if (!s->reg_adj) {
+        free(stamp);
+        return BREACH_ERROR(s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
+                            s->env->name);
+      }
     }
   }
   free(stamp);

@@ -451,9 +451,6 @@ static void correct_volume(struct pfem2 *s, double *phase)
   double *trial = s->node_h_scratch;
   unsigned char *cut = s->node_cut;
   s->phase_shift = 0;
-  if (fabs(pfem2_rock_volume(s, phase) - s->rock_volume0) <=
-      VOLUME_DEVIATION_MIN * s->rock_volume0)
-    return;
   memset(cut, 0, (size_t)n);
   for (breach_idx e = 0; e < m->n_elems; e++) {
     const breach_idx *c = elem_nodes(m, e);
@@ -468,14 +465,20 @@ static void correct_volume(struct pfem2 *s, double *phase)
   /* the elements the shift can change (a node on the interface) are
    * summed per trial; the others once */
   breach_idx *touched = s->cut_elems, n_touched = 0;
-  double fixed = 0, I[PFEM2_MAX_NV];
+  double fixed = 0, moving = 0, I[PFEM2_MAX_NV];
   for (breach_idx e = 0; e < m->n_elems; e++) {
     const breach_idx *c = elem_nodes(m, e);
     bool any = false;
     for (int k = 0; k < s->nv; k++) any = any || cut[c[k]];
-    if (any) touched[n_touched++] = e;
-    else fixed += pfem2_rock_part(m, e, phase, I);
+    if (any) {
+      touched[n_touched++] = e;
+      moving += pfem2_rock_part(m, e, phase, I);
+    } else {
+      fixed += pfem2_rock_part(m, e, phase, I);
+    }
   }
+  if (fabs(fixed + moving - s->rock_volume0) <= VOLUME_DEVIATION_MIN * s->rock_volume0)
+    return;
   double lo = -MAX_PHASE_SHIFT, hi = MAX_PHASE_SHIFT;
   memcpy(trial, phase, (size_t)n * sizeof *trial);
   for (int it = 0; it < SHIFT_ITERATIONS; it++) {
