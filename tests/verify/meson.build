@@ -37,13 +37,22 @@ verify_tests += {
   'pfem2-repose' : files('pfem2-repose.c'),
   'pfem2-incline' : files('pfem2-incline.c'),
   'pfem2-retry' : files('pfem2-retry.c'),
-  'pfem2-restart' : files('pfem2-restart.c'),
 }
 
 # structure: pfem2, results independent of the thread count
 test('verify/pfem2-threads',
   executable('verify-pfem2-threads', 'pfem2-threads.c',
     dependencies : [test_common_dep, omp_dep],
+    export_dynamic : true),
+  suite : 'verify',
+  env : test_env,
+  depends : breach_plugin_targets,
+  timeout : 300)
+
+# structure: pfem2, restarts (the test edits a checkpoint with HDF5)
+test('verify/pfem2-restart',
+  executable('verify-pfem2-restart', 'pfem2-restart.c',
+    dependencies : [test_common_dep, hdf5_dep],
     export_dynamic : true),
   suite : 'verify',
   env : test_env,
