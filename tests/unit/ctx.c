@@ -31,7 +31,7 @@ int main(void)
   T_CHECK(strcmp(breach_status_name(BREACH_ERR_NOMEM), "BREACH_ERR_NOMEM") == 0);
   T_CHECK(strcmp(breach_status_text(BREACH_RETRY), "step rejected; retry with "
                  "a smaller time step") == 0);
-  T_CHECK(BREACH_ABI == ((1u << 16) | 0u));
+  T_CHECK(BREACH_ABI == ((1u << 16) | 1u));
 
   T_ERR(ctx, fails_with_check(ctx, -1), BREACH_ERR_INPUT, "scene.yaml:3:7");
   T_CHECK(breach_error_code(ctx) == 0);
