@@ -11,8 +11,10 @@
  * Consequently one context evaluates one batch at a time (not from several
  * threads at once). */
 #include "ctx.h"
+#include "kind.h"
 
 #include <math.h>
+#include <string.h>
 
 /* [1] relative finite-difference step: a centred difference has truncation
  * error ~h^2 and round-off ~eps/h, balanced at h ~ cbrt(eps) x */
@@ -178,25 +180,33 @@ static int dpressure_fd(const struct breach_instance *law,
   return BREACH_OK;
 }
 
-int breach_constitutive_eval(const struct breach_instance *law,
-                             const struct breach_constitutive_batch *in,
-                             const struct breach_constitutive_result *out)
+int breach_constitutive_eval_sized(const struct breach_instance *law,
+                             const struct breach_constitutive_batch *in_given, size_t in_size,
+                             const struct breach_constitutive_result *out_given, size_t out_size)
 {
+  /* a caller built against an older minor passes shorter structures: the
+   * members it does not know are zero */
+  struct breach_constitutive_batch in_full = {0};
+  struct breach_constitutive_result out_full = {0};
+  memcpy(&in_full, in_given, in_size < sizeof in_full ? in_size : sizeof in_full);
+  memcpy(&out_full, out_given, out_size < sizeof out_full ? out_size : sizeof out_full);
+  const struct breach_constitutive_batch *in = &in_full;
+  const struct breach_constitutive_result *out = &out_full;
   breach_ctx *ctx = law->ctx;
   const struct breach_plugin *p = law->plugin;
   BREACH_CHECK(p && p->kind == BREACH_KIND_CONSTITUTIVE && p->methods, ctx,
                BREACH_ERR_ARG, "constitutive '%s': not a constitutive law",
                law_name(law));
   const struct breach_constitutive_methods *m = p->methods;
-  BREACH_CHECK(m->version >= 1 && m->viscosity, ctx, BREACH_ERR_PLUGIN,
+  BREACH_CHECK(BREACH_HAS(m, viscosity), ctx, BREACH_ERR_PLUGIN,
                "constitutive '%s': method table version %u without "
-               "viscosity", law_name(law), (unsigned)m->version);
+               "viscosity", law_name(law), (unsigned)m->head.version);
   if (in->n == 0) return BREACH_OK;
   BREACH_CALL(check_inputs(law, in));
 
   size_t n = in->n;
   bool want_d = out->dmu_drate || out->dmu_dpressure;
-  bool fd = want_d && !(m->version >= 1 && m->derivatives);
+  bool fd = want_d && !BREACH_HAS(m, derivatives);
 
   double *tin[IN_COUNT] = {NULL}, *tval[VAL_COUNT] = {NULL};
   if (!out->viscosity || fd) {
@@ -237,3 +247,22 @@ int breach_constitutive_eval(const struct breach_instance *law,
                              "pressure", "s", false));
   return BREACH_OK;
 }
+
+/* ------------------------------------------------------------------------ */
+/* The kind */
+
+static const struct breach_kind_member constitutive_required[] = {
+  BREACH_KIND_MEMBER(struct breach_constitutive_methods, viscosity),
+};
+
+const struct breach_kind_info breach_kind_constitutive = {
+  .kind = BREACH_KIND_CONSTITUTIVE,
+  .name = "constitutive",
+  .version = BREACH_CONSTITUTIVE_VERSION,
+  .min_version = 2,
+  .min_size = offsetof(struct breach_constitutive_methods, viscosity) +
+              sizeof(void (*)(void)),
+  .required = constitutive_required,
+  .n_required = sizeof constitutive_required / sizeof constitutive_required[0],
+  .is_law = true,
+};

@@ -51,7 +51,19 @@ struct breach_ctx {
   size_t n_timers;
 
   struct breach_registry *registry;
+  const struct breach_physics_section *physics;
 };
+
+const struct breach_physics_section *breach_ctx_physics(const breach_ctx *ctx)
+{
+  return ctx->physics;
+}
+
+void breach_ctx_set_physics(breach_ctx *ctx,
+                            const struct breach_physics_section *physics)
+{
+  ctx->physics = physics;
+}
 
 const char *breach_status_text(int status)
 {

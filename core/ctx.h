@@ -35,6 +35,13 @@ long breach_timer_calls(const breach_timer *t);
 struct breach_registry;
 struct breach_registry **breach_ctx_registry(breach_ctx *ctx);
 
+/* The physics section of the run being set up (NULL: none; laws then get
+ * the defaults).  The run owns it and clears it before freeing it. */
+struct breach_physics_section;
+const struct breach_physics_section *breach_ctx_physics(const breach_ctx *ctx);
+void breach_ctx_set_physics(breach_ctx *ctx,
+                            const struct breach_physics_section *physics);
+
 /* Allocation helpers that record BREACH_ERR_NOMEM in ctx. */
 void *breach_calloc(breach_ctx *ctx, size_t n, size_t size);
 void *breach_realloc(breach_ctx *ctx, void *p, size_t n, size_t size);

@@ -213,10 +213,16 @@ static int merge(breach_fields *fs, breach_field *f,
   return add_declaration(ctx, f, who, spec->ncomp);
 }
 
-int breach_fields_declare(breach_fields *fs, const struct breach_field_spec *spec,
-                          const char *who_in)
+int breach_fields_declare_sized(breach_fields *fs,
+                                const struct breach_field_spec *spec_given,
+                                size_t spec_size, const char *who_in)
 {
   breach_ctx *ctx = fs->ctx;
+  /* a plugin built against an older minor passes a shorter declaration:
+   * the members it does not know are zero */
+  struct breach_field_spec full = {0};
+  memcpy(&full, spec_given, spec_size < sizeof full ? spec_size : sizeof full);
+  const struct breach_field_spec *spec = &full;
   const char *who = who_or_kernel(who_in);
   BREACH_CALL(check_name(ctx, spec->name, who));
   BREACH_CHECK(!fs->allocated, ctx, BREACH_ERR_PLUGIN,

@@ -14,6 +14,8 @@ core_sources = files(
   'fields.c', 'output.c', 'checkpoint.c',
   # linear algebra and resistance-law services
   'csr.c', 'solver.c', 'resistance.c',
+  # plugin kinds and the physics every plugin shares
+  'kind-module.c', 'kind-transfer.c', 'physics.c',
   # constitutive-law services
   'constitutive.c',
   # plots and reports

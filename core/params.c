@@ -606,3 +606,11 @@ void breach_schema_write_markdown(FILE *f, const struct breach_param *schema)
     fputs("\n", f);
   }
 }
+
+const struct breach_param *breach_params_entry(const breach_params *p,
+                                               const char *name)
+{
+  for (size_t i = 0; p && i < p->n; i++)
+    if (strcmp(p->schema[i].name, name) == 0) return &p->schema[i];
+  return NULL;
+}

@@ -12,6 +12,8 @@
 #include <ltdl.h>
 
 #include "ctx.h"
+#include "kind.h"
+#include "physics.h"
 #include "scene.h"
 
 #define PLUGIN_SUFFIX ".so"
@@ -28,20 +30,31 @@ struct breach_registry {
   bool ltdl_ready;
 };
 
-static const char *const kind_names[] = {NULL, "resistance", "constitutive",
-                                         "module", "transfer"};
-#define N_KINDS (sizeof kind_names / sizeof kind_names[0])
+/* Every kind the kernel knows, indexed by enum breach_kind: adding a kind
+ * is its own file with a struct breach_kind_info and one line here. */
+static const struct breach_kind_info *const kinds[] = {
+  [BREACH_KIND_RESISTANCE] = &breach_kind_resistance,
+  [BREACH_KIND_CONSTITUTIVE] = &breach_kind_constitutive,
+  [BREACH_KIND_MODULE] = &breach_kind_module,
+  [BREACH_KIND_TRANSFER] = &breach_kind_transfer,
+};
+#define N_KINDS (sizeof kinds / sizeof kinds[0])
+
+const struct breach_kind_info *breach_kind_info(enum breach_kind kind)
+{
+  return (size_t)kind < N_KINDS ? kinds[kind] : NULL;
+}
 
 const char *breach_kind_name(enum breach_kind kind)
 {
-  if ((size_t)kind < N_KINDS && kind_names[kind]) return kind_names[kind];
-  return "unknown";
+  const struct breach_kind_info *k = breach_kind_info(kind);
+  return k ? k->name : "unknown";
 }
 
 enum breach_kind breach_kind_from_name(const char *name)
 {
   for (size_t k = 1; k < N_KINDS; k++)
-    if (strcmp(name, kind_names[k]) == 0) return (enum breach_kind)k;
+    if (kinds[k] && strcmp(name, kinds[k]->name) == 0) return (enum breach_kind)k;
   return 0;
 }
 
@@ -76,47 +89,37 @@ void breach_registry_free(struct breach_registry *reg)
   free(reg);
 }
 
-/* The method table checks every kind needs before the kernel calls it. */
+/* The method table checks every kind needs before the kernel calls it:
+ * the head's version within what the kernel reads, a size that holds the
+ * head and every required member, the required members set. */
 static int check_methods(breach_ctx *ctx, const struct breach_plugin *p,
                          const char *path)
 {
-  const uint32_t *version = p->methods;
-  BREACH_CHECK(version && *version >= 1, ctx, BREACH_ERR_ABI,
-               "plugin '%s' (%s) has no method table", p->name, path);
-  switch (p->kind) {
-  case BREACH_KIND_RESISTANCE: {
-    const struct breach_resistance_methods *m = p->methods;
-    BREACH_CHECK(m->drop, ctx, BREACH_ERR_ABI,
-                 "resistance plugin '%s' (%s) has no drop method", p->name,
-                 path);
-    break;
-  }
-  case BREACH_KIND_CONSTITUTIVE: {
-    const struct breach_constitutive_methods *m = p->methods;
-    BREACH_CHECK(m->viscosity, ctx, BREACH_ERR_ABI,
-                 "constitutive plugin '%s' (%s) has no viscosity method",
-                 p->name, path);
-    break;
-  }
-  case BREACH_KIND_MODULE: {
-    const struct breach_module_methods *m = p->methods;
-    BREACH_CHECK(m->create && m->advance, ctx, BREACH_ERR_ABI,
-                 "module plugin '%s' (%s) lacks create or advance", p->name,
-                 path);
-    break;
-  }
-  case BREACH_KIND_TRANSFER: {
-    const struct breach_transfer_methods *m = p->methods;
-    BREACH_CHECK(m->create && m->apply, ctx, BREACH_ERR_ABI,
-                 "transfer plugin '%s' (%s) lacks create or apply", p->name,
-                 path);
-    break;
-  }
-  default:
-    return BREACH_ERROR(ctx, BREACH_ERR_ABI,
-                        "plugin '%s' (%s) is of kind %d, which this kernel "
-                        "(ABI %u.%u) does not support", p->name, path,
-                        (int)p->kind, BREACH_ABI_MAJOR, BREACH_ABI_MINOR);
+  const struct breach_kind_info *k = breach_kind_info(p->kind);
+  BREACH_CHECK(k, ctx, BREACH_ERR_ABI, "plugin '%s' (%s) is of kind %d, which "
+               "this kernel (ABI %u.%u) does not support", p->name, path,
+               (int)p->kind, BREACH_ABI_MAJOR, BREACH_ABI_MINOR);
+  const struct breach_methods *head = p->methods;
+  BREACH_CHECK(head, ctx, BREACH_ERR_ABI, "%s plugin '%s' (%s) has no method "
+               "table", k->name, p->name, path);
+  BREACH_CHECK(head->version <= k->version, ctx, BREACH_ERR_ABI, "%s plugin "
+               "'%s' (%s) has method table version %u; this kernel knows "
+               "versions %u to %u: update breach", k->name, p->name, path,
+               head->version, k->min_version, k->version);
+  BREACH_CHECK(head->version >= k->min_version, ctx, BREACH_ERR_ABI, "%s "
+               "plugin '%s' (%s) has method table version %u; this kernel "
+               "reads versions %u to %u: rebuild the plugin", k->name, p->name,
+               path, head->version, k->min_version, k->version);
+  BREACH_CHECK(head->size >= k->min_size, ctx, BREACH_ERR_ABI, "%s plugin '%s' "
+               "(%s) has a method table of %u bytes, smaller than the %zu its "
+               "version needs", k->name, p->name, path, head->size, k->min_size);
+  BREACH_CHECK(head->init || !k->init_required, ctx, BREACH_ERR_ABI, "%s "
+               "plugin '%s' (%s) has no init method", k->name, p->name, path);
+  for (size_t i = 0; i < k->n_required; i++) {
+    void (*fn)(void) = NULL;
+    memcpy(&fn, (const char *)p->methods + k->required[i].offset, sizeof fn);
+    BREACH_CHECK(fn, ctx, BREACH_ERR_ABI, "%s plugin '%s' (%s) has no %s "
+                 "method", k->name, p->name, path, k->required[i].name);
   }
   for (const struct breach_param *q = p->params; q && q->name; q++) {
     size_t n = strlen(q->name);
@@ -251,10 +254,13 @@ int breach_registry_load(breach_ctx *ctx, enum breach_kind kind,
     const struct breach_plugin *p;
     BREACH_CALL(open_plugin(ctx, path, &h, &p));
     if (p->kind != kind || strcmp(p->name, name) != 0) {
+      /* the descriptor lives in the file: say what it holds before
+       * closing it */
+      int rc = BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "plugin file '%s' holds "
+                            "%s plugin '%s', not %s plugin '%s'", path,
+                            breach_kind_name(p->kind), p->name, kname, name);
       lt_dlclose(h);
-      return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "plugin file '%s' holds "
-                          "%s plugin '%s', not %s plugin '%s'", path,
-                          breach_kind_name(p->kind), p->name, kname, name);
+      return rc;
     }
     if (reg->n == reg->cap) {
       size_t cap = reg->cap ? 2 * reg->cap : 8;
@@ -390,60 +396,90 @@ static int make_instance(void *user, enum breach_kind kind,
   return breach_instance_create(user, kind, node, inst);
 }
 
+/* An instance as the kernel holds it: the public part first, then what
+ * the plugin's init may keep a pointer to for its whole life. */
+struct instance {
+  struct breach_instance pub;
+  struct breach_env env;       /* laws: built here; modules: the run's */
+  struct breach_physics physics; /* laws created with no run: defaults */
+  char *owner;
+  bool live;                   /* init was called: destroy must be */
+};
+
+static struct instance *instance_of(struct breach_instance *pub)
+{
+  return (struct instance *)((char *)pub - offsetof(struct instance, pub));
+}
+
+int breach_instance_init(struct breach_instance *pub,
+                         const struct breach_env *env)
+{
+  struct instance *inst = instance_of(pub);
+  breach_ctx *ctx = pub->ctx;
+  const struct breach_methods *head = breach_plugin_head(pub->plugin);
+  inst->live = true;
+  if (!head->init) return BREACH_OK;
+  /* a plugin's own message is kept; clear stale ones to tell them apart */
+  breach_error_clear(ctx);
+  int rc = head->init(pub->state, env);
+  if (rc && !breach_error_code(ctx))
+    BREACH_ERROR(ctx, rc, "%s %s '%s' (%s): init failed with %s and left no "
+                 "message", breach_kind_name(pub->plugin->kind),
+                 env->node ? breach_snode_where(env->node) : "",
+                 env->name ? env->name : pub->plugin->name,
+                 breach_registry_path(ctx, pub->plugin)
+                     ? breach_registry_path(ctx, pub->plugin)
+                     : pub->plugin->name,
+                 breach_status_name(rc));
+  return rc < 0 ? rc : rc > 0 ? BREACH_ERR_PLUGIN : BREACH_OK;
+}
+
 int breach_instance_create_from(breach_ctx *ctx,
                                 const struct breach_plugin *plugin,
                                 const breach_snode *params, const char *owner,
                                 struct breach_instance **out)
 {
   *out = NULL;
-  struct breach_instance *inst = breach_calloc(ctx, 1, sizeof *inst);
+  struct instance *inst = breach_calloc(ctx, 1, sizeof *inst);
   if (!inst) return BREACH_ERR_NOMEM;
-  inst->plugin = plugin;
-  inst->ctx = ctx;
+  inst->pub.plugin = plugin;
+  inst->pub.ctx = ctx;
   breach_params *p = NULL;
   int rc = breach_params_create(ctx, plugin->params, params, owner,
                                 make_instance, ctx, &p);
-  inst->params = p;
-  size_t state_size = 0;
+  inst->pub.params = p;
+  const struct breach_methods *head = breach_plugin_head(plugin);
   if (!rc) {
-    if (plugin->kind == BREACH_KIND_RESISTANCE)
-      state_size = ((const struct breach_resistance_methods *)plugin->methods)->state_size;
-    else if (plugin->kind == BREACH_KIND_CONSTITUTIVE)
-      state_size = ((const struct breach_constitutive_methods *)plugin->methods)->state_size;
-    else if (plugin->kind == BREACH_KIND_MODULE)
-      state_size = ((const struct breach_module_methods *)plugin->methods)->state_size;
-    else if (plugin->kind == BREACH_KIND_TRANSFER)
-      state_size = ((const struct breach_transfer_methods *)plugin->methods)->state_size;
-    inst->state = breach_calloc(ctx, 1, state_size ? state_size : 1);
-    if (!inst->state) rc = BREACH_ERR_NOMEM;
+    inst->pub.state = breach_calloc(ctx, 1, head->state_size ? head->state_size : 1);
+    inst->owner = breach_strdup(ctx, owner);
+    if (!inst->pub.state || !inst->owner) rc = BREACH_ERR_NOMEM;
   }
-  /* laws are ready to evaluate once created: call their init */
-  typedef int (*law_init_fn)(void *, const breach_params *, breach_ctx *);
-  law_init_fn init = NULL;
-  void (*destroy)(void *) = NULL;
-  if (plugin->kind == BREACH_KIND_RESISTANCE) {
-    const struct breach_resistance_methods *m = plugin->methods;
-    init = m->init;
-    destroy = m->destroy;
-  } else if (plugin->kind == BREACH_KIND_CONSTITUTIVE) {
-    const struct breach_constitutive_methods *m = plugin->methods;
-    init = m->init;
-    destroy = m->destroy;
-  }
-  if (!rc && init) {
-    rc = init(inst->state, inst->params, ctx);
-    if (rc && !breach_error_code(ctx))
-      BREACH_ERROR(ctx, rc, "%s: initialisation failed (%s)", owner,
-                   breach_status_text(rc));
-    if (rc && destroy) destroy(inst->state);
+  /* laws are ready to evaluate once created: their init runs here, with an
+   * environment of their own */
+  const struct breach_kind_info *k = breach_kind_info(plugin->kind);
+  if (!rc && k && k->is_law) {
+    const struct breach_physics_section *sec = breach_ctx_physics(ctx);
+    if (sec)
+      inst->physics = sec->values;
+    else
+      breach_physics_defaults(0, &inst->physics);
+    inst->env = (struct breach_env){
+      .version = BREACH_ENV_VERSION,
+      .size = sizeof inst->env,
+      .ctx = ctx,
+      .name = inst->owner,
+      .params = p,
+      .node = params,
+      .physics = &inst->physics,
+    };
+    rc = breach_instance_init(&inst->pub, &inst->env);
   }
   if (rc) {
-    breach_params_destroy(&p, breach_instance_destroy);
-    free(inst->state);
-    free(inst);
+    struct breach_instance *pub = &inst->pub;
+    breach_instance_destroy(&pub);
     return rc;
   }
-  *out = inst;
+  *out = &inst->pub;
   return BREACH_OK;
 }
 
@@ -471,19 +507,15 @@ int breach_instance_create(breach_ctx *ctx, enum breach_kind kind,
 
 void breach_instance_destroy(struct breach_instance **pinst)
 {
-  struct breach_instance *inst = *pinst;
-  if (!inst) return;
-  const struct breach_plugin *p = inst->plugin;
-  if (p->kind == BREACH_KIND_RESISTANCE) {
-    const struct breach_resistance_methods *m = p->methods;
-    if (m->destroy) m->destroy(inst->state);
-  } else if (p->kind == BREACH_KIND_CONSTITUTIVE) {
-    const struct breach_constitutive_methods *m = p->methods;
-    if (m->destroy) m->destroy(inst->state);
-  }
-  breach_params *params = (breach_params *)inst->params;
+  if (!*pinst) return;
+  struct instance *inst = instance_of(*pinst);
+  const struct breach_methods *head = breach_plugin_head(inst->pub.plugin);
+  if (inst->live && head->destroy && inst->pub.state)
+    head->destroy(inst->pub.state);
+  breach_params *params = (breach_params *)inst->pub.params;
   breach_params_destroy(&params, breach_instance_destroy);
-  free(inst->state);
+  free(inst->pub.state);
+  free(inst->owner);
   free(inst);
   *pinst = NULL;
 }

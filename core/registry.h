@@ -52,6 +52,13 @@ int breach_instance_create_from(breach_ctx *ctx,
                                 const struct breach_plugin *plugin,
                                 const breach_snode *params, const char *owner,
                                 struct breach_instance **inst);
+/* Call a module's or transfer's init with its environment (laws: done by
+ * breach_instance_create_from).  From then on breach_instance_destroy calls
+ * the plugin's destroy, also when init failed.  A failure without a
+ * message gets one naming the plugin. */
+int breach_instance_init(struct breach_instance *inst,
+                         const struct breach_env *env);
+/* Calls the plugin's destroy when its init was called. */
 void breach_instance_destroy(struct breach_instance **inst);
 
 /* Free the registry held by a context (called by breach_ctx_destroy). */

@@ -5,6 +5,7 @@
  * Every result is checked finite and non-negative so that a bad law or a
  * bad input point is named instead of spreading NaN through a solver. */
 #include "ctx.h"
+#include "kind.h"
 
 #include <math.h>
 #include <string.h>
@@ -111,19 +112,27 @@ static int slope_fd(const struct breach_instance *law,
   return BREACH_OK;
 }
 
-int breach_resistance_eval(const struct breach_instance *law,
-                           const struct breach_resistance_batch *in,
-                           const struct breach_resistance_result *out)
+int breach_resistance_eval_sized(const struct breach_instance *law,
+                             const struct breach_resistance_batch *in_given, size_t in_size,
+                             const struct breach_resistance_result *out_given, size_t out_size)
 {
+  /* a caller built against an older minor passes shorter structures: the
+   * members it does not know are zero */
+  struct breach_resistance_batch in_full = {0};
+  struct breach_resistance_result out_full = {0};
+  memcpy(&in_full, in_given, in_size < sizeof in_full ? in_size : sizeof in_full);
+  memcpy(&out_full, out_given, out_size < sizeof out_full ? out_size : sizeof out_full);
+  const struct breach_resistance_batch *in = &in_full;
+  const struct breach_resistance_result *out = &out_full;
   breach_ctx *ctx = law->ctx;
   const struct breach_plugin *p = law->plugin;
   BREACH_CHECK(p && p->kind == BREACH_KIND_RESISTANCE && p->methods, ctx,
                BREACH_ERR_ARG, "resistance '%s': not a resistance law",
                law_name(law));
   const struct breach_resistance_methods *m = p->methods;
-  BREACH_CHECK(m->version >= 1 && m->drop, ctx, BREACH_ERR_PLUGIN,
+  BREACH_CHECK(BREACH_HAS(m, drop), ctx, BREACH_ERR_PLUGIN,
                "resistance '%s': method table version %u without drop",
-               law_name(law), (unsigned)m->version);
+               law_name(law), (unsigned)m->head.version);
   if (in->n == 0) return BREACH_OK;
   BREACH_CALL(check_inputs(law, in));
 
@@ -131,7 +140,7 @@ int breach_resistance_eval(const struct breach_instance *law,
   bool has_zero = false;
   for (size_t i = 0; i < n && !has_zero; i++) has_zero = in->speed[i] == 0;
   bool want_slope = out->slope || (out->secant && has_zero);
-  bool fd = want_slope && !m->slope;
+  bool fd = want_slope && !BREACH_HAS(m, slope);
 
   double *buf = NULL;
   if (!out->drop || (want_slope && !out->slope) || fd) {
@@ -163,3 +172,22 @@ int breach_resistance_eval(const struct breach_instance *law,
   }
   return BREACH_OK;
 }
+
+/* ------------------------------------------------------------------------ */
+/* The kind */
+
+static const struct breach_kind_member resistance_required[] = {
+  BREACH_KIND_MEMBER(struct breach_resistance_methods, drop),
+};
+
+const struct breach_kind_info breach_kind_resistance = {
+  .kind = BREACH_KIND_RESISTANCE,
+  .name = "resistance",
+  .version = BREACH_RESISTANCE_VERSION,
+  .min_version = 2,
+  .min_size = offsetof(struct breach_resistance_methods, drop) +
+              sizeof(void (*)(void)),
+  .required = resistance_required,
+  .n_required = sizeof resistance_required / sizeof resistance_required[0],
+  .is_law = true,
+};

@@ -20,6 +20,7 @@
 #include "fields.h"
 #include "mesh.h"
 #include "output.h"
+#include "physics.h"
 #include "plot.h"
 #include "registry.h"
 
@@ -32,7 +33,7 @@
 
 static const char *const top_keys[] = {
   "breach", "title", "description", "plugins", "mesh", "time", "modules",
-  "transfers", "output", "checkpoint", NULL};
+  "transfers", "output", "checkpoint", "physics", NULL};
 
 static const struct breach_param time_schema[] = {
   {"start", BREACH_PARAM_DOUBLE, "s", "0", 0, 0, 0, NULL, 0,
@@ -224,7 +225,9 @@ static void fill_env(breach_run *run, struct breach_env *env, const char *name,
                      const breach_params *params, const breach_snode *node)
 {
   env->version = BREACH_ENV_VERSION;
+  env->size = sizeof *env;
   env->ctx = run->ctx;
+  env->physics = &run->physics.values;
   env->name = name;
   env->mesh = run->mesh;
   env->fields = run->fields;
@@ -318,13 +321,7 @@ static int create_modules(breach_run *run, const breach_snode *node)
     snprintf(timer, sizeof timer, "module/%s", mod->name);
     mod->timer = breach_timer_get(ctx, timer);
     fill_env(run, &mod->env, mod->name, inst->params, entry);
-    rc = mod->m->create(inst->state, &mod->env);
-    if (rc) {
-      if (!breach_error_code(ctx))
-        BREACH_ERROR(ctx, rc, "module '%s': create failed (%s)", mod->name,
-                     breach_status_text(rc));
-      return rc < 0 ? rc : BREACH_ERR_PLUGIN;
-    }
+    BREACH_CALL(breach_instance_init(inst, &mod->env));
   }
   return BREACH_OK;
 }
@@ -375,13 +372,7 @@ static int create_transfers(breach_run *run, const breach_snode *node)
     snprintf(timer, sizeof timer, "transfer/%s", tr->name);
     tr->timer = breach_timer_get(ctx, timer);
     fill_env(run, &tr->env, tr->name, inst->params, entry);
-    rc = tr->m->create(inst->state, &tr->env);
-    if (rc) {
-      if (!breach_error_code(ctx))
-        BREACH_ERROR(ctx, rc, "transfer '%s': create failed (%s)", tr->name,
-                     breach_status_text(rc));
-      return rc < 0 ? rc : BREACH_ERR_PLUGIN;
-    }
+    BREACH_CALL(breach_instance_init(inst, &tr->env));
   }
   return BREACH_OK;
 }
@@ -430,11 +421,11 @@ static int init_modules(breach_run *run)
     struct run_module *mod = &run->modules[i];
     mod->env.output = run->out;
     mod->t_last = run->t_start;
-    if (mod->m->init) {
-      int rc = mod->m->init(mod->inst->state, run->t_start);
+    if (BREACH_HAS(mod->m, start)) {
+      int rc = mod->m->start(mod->inst->state, run->t_start);
       if (rc) {
         if (!breach_error_code(ctx))
-          BREACH_ERROR(ctx, rc, "module '%s': init failed (%s)", mod->name,
+          BREACH_ERROR(ctx, rc, "module '%s': start failed (%s)", mod->name,
                        breach_status_text(rc));
         return rc < 0 ? rc : BREACH_ERR_PLUGIN;
       }
@@ -443,11 +434,11 @@ static int init_modules(breach_run *run)
   for (size_t i = 0; i < run->n_transfers; i++) {
     struct run_transfer *tr = &run->transfers[i];
     tr->env.output = run->out;
-    if (tr->m->init) {
-      int rc = tr->m->init(tr->inst->state);
+    if (BREACH_HAS(tr->m, start)) {
+      int rc = tr->m->start(tr->inst->state, run->t_start);
       if (rc) {
         if (!breach_error_code(ctx))
-          BREACH_ERROR(ctx, rc, "transfer '%s': init failed (%s)", tr->name,
+          BREACH_ERROR(ctx, rc, "transfer '%s': start failed (%s)", tr->name,
                        breach_status_text(rc));
         return rc < 0 ? rc : BREACH_ERR_PLUGIN;
       }
@@ -499,6 +490,9 @@ static int open_run(breach_run *run, const char *scene_path,
                                      &run->mesh));
   breach_timer_stop(t_mesh);
   breach_mesh_report(ctx, run->mesh);
+  BREACH_CALL(breach_physics_read(ctx, breach_snode_get(root, "physics"),
+                                  run->mesh->dim, &run->physics));
+  breach_ctx_set_physics(ctx, &run->physics);
 
   BREACH_CALL(breach_fields_create(ctx, &run->fields));
   BREACH_CALL(create_modules(run, breach_snode_get(root, "modules")));
@@ -585,14 +579,12 @@ void breach_run_destroy(breach_run **prun)
   if (!run) return;
   for (size_t i = 0; i < run->n_transfers; i++) {
     struct run_transfer *tr = &run->transfers[i];
-    if (tr->inst && tr->m && tr->m->destroy) tr->m->destroy(tr->inst->state);
     breach_instance_destroy(&tr->inst);
     free(tr->name);
   }
   free(run->transfers);
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (mod->inst && mod->m && mod->m->destroy) mod->m->destroy(mod->inst->state);
     breach_instance_destroy(&mod->inst);
     free(mod->name);
   }
@@ -602,6 +594,9 @@ void breach_run_destroy(breach_run **prun)
   breach_mesh_destroy(&run->mesh);
   breach_params_destroy(&run->time_params, NULL);
   breach_params_destroy(&run->ckpt_params, NULL);
+  if (breach_ctx_physics(run->ctx) == &run->physics)
+    breach_ctx_set_physics(run->ctx, NULL);
+  breach_physics_free(&run->physics);
   breach_scene_destroy(&run->scene);
   free(run->out_times);
   free(run->ckpt_path);

@@ -8,6 +8,7 @@
 
 #include <breach/plugin.h>
 
+#include "physics.h"
 #include "scene.h"
 
 struct run_module {
@@ -31,6 +32,7 @@ struct run_transfer {
   struct breach_env env;
   int after;             /* index of the module it follows */
   breach_timer *timer;
+  bool applied;          /* applied in the step being attempted */
 };
 
 /* Scheduler state kept in checkpoints: everything the next step's choices
@@ -51,6 +53,7 @@ struct breach_run {
   char *scene_path;
   uint64_t scene_hash;
   struct breach_mesh *mesh;
+  struct breach_physics_section physics;
   breach_fields *fields;
   breach_output *out;
   char *output_dir;

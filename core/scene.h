@@ -72,6 +72,9 @@ int breach_params_create(breach_ctx *ctx, const struct breach_param *schema,
                          const breach_snode *map, const char *owner,
                          breach_instance_maker maker, void *maker_user,
                          breach_params **params);
+/* The schema entry of parameter `name`, or NULL when the schema has none. */
+const struct breach_param *breach_params_entry(const breach_params *p,
+                                               const char *name);
 /* Destroys the instances of PLUGIN parameters too, through `unmake`. */
 void breach_params_destroy(breach_params **params,
                            void (*unmake)(struct breach_instance **inst));

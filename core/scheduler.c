@@ -55,7 +55,7 @@ static int stable_dt(breach_run *run, double *dt)
   double fast = INFINITY;
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (!mod->m->stable_dt || mod->subcycle != 1) continue;
+    if (!BREACH_HAS(mod->m, stable_dt) || mod->subcycle != 1) continue;
     double d = INFINITY;
     int rc = mod->m->stable_dt(mod->inst->state, run->clock.t, &d);
     if (rc) {
@@ -71,7 +71,7 @@ static int stable_dt(breach_run *run, double *dt)
   double dt_fast = fmin(fast, *dt);
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (mod->subcycle == 1 || !mod->m->stable_dt) continue;
+    if (mod->subcycle == 1 || !BREACH_HAS(mod->m, stable_dt)) continue;
     double d = INFINITY;
     BREACH_CALL(mod->m->stable_dt(mod->inst->state, run->clock.t, &d));
     if (mod->subcycle == 0 && mod->since == 0) {
@@ -110,6 +110,7 @@ static int attempt(breach_run *run, double dt, char *why, size_t why_size)
   breach_ctx *ctx = run->ctx;
   const double t_new = run->clock.t + dt;
   for (size_t i = 0; i < run->n_modules; i++) run->modules[i].advanced = false;
+  for (size_t k = 0; k < run->n_transfers; k++) run->transfers[k].applied = false;
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
     if (mod->since + 1 >= mod->k || t_new >= run->t_end) {
@@ -137,7 +138,8 @@ static int attempt(breach_run *run, double dt, char *why, size_t why_size)
       struct run_transfer *tr = &run->transfers[k];
       if (tr->after != (int)i || !mod->advanced) continue;
       breach_timer_start(tr->timer);
-      int rc = tr->m->apply(tr->inst->state, t_new);
+      int rc = tr->m->apply(tr->inst->state, t_new, t_new - mod->t_last);
+      tr->applied = true;
       breach_timer_stop(tr->timer);
       if (rc > 0) {
         snprintf(why, why_size, "transfer '%s' rejected the step", tr->name);
@@ -154,9 +156,15 @@ static int rollback(breach_run *run)
   BREACH_CALL(breach_fields_rollback(run->fields));
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (!mod->advanced || !mod->m->rollback) continue;
+    if (!mod->advanced || !BREACH_HAS(mod->m, rollback)) continue;
     int rc = mod->m->rollback(mod->inst->state, mod->t_last);
     if (rc) return report_failure(run, rc, mod->name, mod->t_last);
+  }
+  for (size_t k = 0; k < run->n_transfers; k++) {
+    struct run_transfer *tr = &run->transfers[k];
+    if (!tr->applied || !BREACH_HAS(tr->m, rollback)) continue;
+    int rc = tr->m->rollback(tr->inst->state, run->clock.t);
+    if (rc) return report_failure(run, rc, tr->name, run->clock.t);
   }
   return BREACH_OK;
 }
@@ -170,13 +178,19 @@ static int accept(breach_run *run, double t_new)
     if (mod->advanced) {
       mod->t_last = t_new;
       mod->since = 0;
-      if (mod->m->accept) {
+      if (BREACH_HAS(mod->m, accept)) {
         int rc = mod->m->accept(mod->inst->state, t_new);
         if (rc) return report_failure(run, rc, mod->name, run->clock.t);
       }
     } else {
       mod->since++;
     }
+  }
+  for (size_t k = 0; k < run->n_transfers; k++) {
+    struct run_transfer *tr = &run->transfers[k];
+    if (!tr->applied || !BREACH_HAS(tr->m, accept)) continue;
+    int rc = tr->m->accept(tr->inst->state, t_new);
+    if (rc) return report_failure(run, rc, tr->name, run->clock.t);
   }
   return breach_output_probe(run->out, t_new);
 }
@@ -239,8 +253,11 @@ static void report(breach_run *run)
              "rejected) in %.3f s wall time", run->clock.t, run->clock.steps,
              run->clock.rejected, wall);
   for (size_t i = 0; i < run->n_modules; i++)
-    if (run->modules[i].m->report)
+    if (BREACH_HAS(run->modules[i].m, report))
       run->modules[i].m->report(run->modules[i].inst->state);
+  for (size_t k = 0; k < run->n_transfers; k++)
+    if (BREACH_HAS(run->transfers[k].m, report))
+      run->transfers[k].m->report(run->transfers[k].inst->state);
   for (size_t i = 0; i < breach_ctx_timer_count(ctx); i++) {
     breach_timer *t = breach_ctx_timer_at(ctx, i);
     if (!breach_timer_calls(t)) continue;
@@ -270,7 +287,7 @@ static int write_output_if_due(breach_run *run, bool force)
   breach_timer_start(timer);
   int rc = breach_output_write(run->out, t);
   for (size_t i = 0; !rc && i < run->n_modules; i++)
-    if (run->modules[i].m->output)
+    if (BREACH_HAS(run->modules[i].m, output))
       rc = run->modules[i].m->output(run->modules[i].inst->state, t);
   if (!rc) rc = breach_output_flush(run->out);
   breach_timer_stop(timer);
@@ -406,11 +423,20 @@ int breach_run_checkpoint(breach_run *run, const char *path)
   if (!rc) rc = breach_checkpoint_put(cp, MODULES_KEY, mc, run->n_modules * sizeof *mc);
   for (size_t i = 0; !rc && i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (!mod->m->save) continue;
+    if (!BREACH_HAS(mod->m, save)) continue;
     char prefix[128];
     snprintf(prefix, sizeof prefix, "module/%s/", mod->name);
     breach_checkpoint_set_prefix(cp, prefix);
     rc = mod->m->save(mod->inst->state, cp);
+    breach_checkpoint_set_prefix(cp, "");
+  }
+  for (size_t k = 0; !rc && k < run->n_transfers; k++) {
+    struct run_transfer *tr = &run->transfers[k];
+    if (!BREACH_HAS(tr->m, save)) continue;
+    char prefix[128];
+    snprintf(prefix, sizeof prefix, "transfer/%s/", tr->name);
+    breach_checkpoint_set_prefix(cp, prefix);
+    rc = tr->m->save(tr->inst->state, cp);
     breach_checkpoint_set_prefix(cp, "");
   }
   int rc_close = breach_checkpoint_close(&cp);
@@ -449,11 +475,20 @@ int breach_run_restore(breach_run *run, const char *path)
     mod->t_last = mc[i].t_last;
     mod->since = mc[i].since;
     mod->k = mc[i].k;
-    if (!mod->m->load) continue;
+    if (!BREACH_HAS(mod->m, load)) continue;
     char prefix[128];
     snprintf(prefix, sizeof prefix, "module/%s/", mod->name);
     breach_checkpoint_set_prefix(cp, prefix);
     rc = mod->m->load(mod->inst->state, cp);
+    breach_checkpoint_set_prefix(cp, "");
+  }
+  for (size_t k = 0; !rc && k < run->n_transfers; k++) {
+    struct run_transfer *tr = &run->transfers[k];
+    if (!BREACH_HAS(tr->m, load)) continue;
+    char prefix[128];
+    snprintf(prefix, sizeof prefix, "transfer/%s/", tr->name);
+    breach_checkpoint_set_prefix(cp, prefix);
+    rc = tr->m->load(tr->inst->state, cp);
     breach_checkpoint_set_prefix(cp, "");
   }
   int rc_close = breach_checkpoint_close(&cp);

@@ -25,6 +25,7 @@ breach_plugins = {
   'module-test-decay' : [files('test/decay.c'), [], false],
   'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
   'resistance-test-abi' : [files('test/abi-law.c'), [], false],
+  'resistance-test-future' : [files('test/future-table.c'), [], false],
 }
 
 breach_plugin_targets = []

@@ -38,8 +38,8 @@ extern "C" {
 
 /* The plugin ABI.  A major change breaks existing plugins and makes the
  * kernel refuse them; a minor change only appends. */
-#define BREACH_ABI_MAJOR 1u
-#define BREACH_ABI_MINOR 1u
+#define BREACH_ABI_MAJOR 2u
+#define BREACH_ABI_MINOR 0u
 #define BREACH_ABI ((BREACH_ABI_MAJOR << 16) | BREACH_ABI_MINOR)
 
 /* Status codes: X(name, value, description). */

@@ -6,10 +6,16 @@
  *
  * which returns a pointer to a `static const struct breach_plugin`.  The
  * descriptor names the plugin, its kind, its parameter schema and its
- * kind-specific method table.  Every method table starts with a
- * `uint32_t version`; fields are only ever appended (a minor ABI bump), so a
- * plugin built against an older minor keeps loading.  The kernel refuses a
- * plugin whose ABI major differs from its own.
+ * kind-specific method table.  Every method table starts with the same head,
+ * `struct breach_methods` (the table's version and size as built, the state
+ * size, init and destroy); members are only ever appended (a minor ABI
+ * bump), so a plugin built against an older minor keeps loading, and the
+ * kernel calls an optional member only when the plugin's table is large
+ * enough to hold it (BREACH_HAS).  The kernel refuses a plugin whose ABI
+ * major differs from its own, and a table whose version is newer than the
+ * kernel knows.  Structures a plugin hands the kernel carry their size:
+ * the declaring and evaluating calls are inline wrappers that pass
+ * sizeof as the plugin was built.
  *
  * The kernel allocates, the plugin fills: a plugin states `state_size`, the
  * kernel hands it zeroed memory of that size plus the services it may use
@@ -116,10 +122,22 @@ enum breach_field_access {
   BREACH_FIELD_WRITE = 1u << 1, /* the declarer writes it */
   BREACH_FIELD_STATE = 1u << 2, /* part of the solution: restored on step
                                    rollback and saved in checkpoints */
+  BREACH_FIELD_OPTIONAL = 1u << 3, /* with READ: used when some plugin
+                                      writes it, ignored otherwise (a
+                                      required read nobody writes is an
+                                      error at set-up) */
+  BREACH_FIELD_RECOMPUTED = 1u << 4, /* with WRITE: the writer recomputes
+                                        the whole field from the state at
+                                        every advance, so rollback need not
+                                        restore it */
 };
 
+/* A field declaration.  Plugins fill it with designated initializers;
+ * breach_fields_declare passes its size, so members can be appended. */
 struct breach_field_spec {
-  const char *name;        /* e.g. "velocity", "porosity" */
+  const char *name;        /* e.g. "velocity", "porosity"; the scene may
+                              bind it to another name (`fields:` of the
+                              module or transfer entry) */
   enum breach_loc loc;
   int ncomp;               /* components per entity (dim: write -1) */
   int history;             /* previous steps kept besides the current one */
@@ -128,12 +146,20 @@ struct breach_field_spec {
   const char *doc;         /* one line */
 };
 
-/* Declare a field this plugin reads or writes (during create).  Declaring an
- * existing name merges: location and components must agree, history and
- * access are combined.  Data exist only after every module was created. */
-BREACH_EXPORT int breach_fields_declare(breach_fields *fields,
+/* Declare a field this plugin reads or writes (during init).  Declaring an
+ * existing name merges: location and components must agree, history is the
+ * deepest asked for.  A field has one writer: a second writer is an error
+ * at set-up naming both.  Data exist only after every plugin's init.
+ * spec_size is sizeof *spec as the caller was built (the inline wrapper passes it). */
+BREACH_EXPORT int breach_fields_declare_sized(breach_fields *fields,
+                                              const struct breach_field_spec *spec,
+                                              size_t spec_size, const char *who);
+static inline int breach_fields_declare(breach_fields *fields,
                                         const struct breach_field_spec *spec,
-                                        const char *who);
+                                        const char *who)
+{
+  return breach_fields_declare_sized(fields, spec, sizeof *spec, who);
+}
 /* Field by name, or NULL. */
 BREACH_EXPORT breach_field *breach_fields_find(breach_fields *fields,
                                                const char *name);
@@ -263,7 +289,7 @@ BREACH_EXPORT bool breach_param_given(const breach_params *p,
                                       const char *name);
 
 /* ------------------------------------------------------------------------ */
-/* Plugin descriptor.                                                        */
+/* Plugin descriptor and the head of every method table.                     */
 
 enum breach_kind {
   BREACH_KIND_RESISTANCE = 1,
@@ -272,6 +298,9 @@ enum breach_kind {
   BREACH_KIND_TRANSFER = 4,
 };
 
+/* The descriptor and its parameter schema are laid out as in the ABI minor
+ * named by `abi`: a later minor only appends members, and the kernel reads
+ * an older plugin's descriptor and schema in their own layout. */
 struct breach_plugin {
   uint32_t abi;            /* BREACH_ABI at build time */
   uint32_t version;        /* the plugin's own version, major << 16 | minor */
@@ -279,8 +308,43 @@ struct breach_plugin {
   enum breach_kind kind;
   const char *summary;     /* one line */
   const struct breach_param *params;  /* schema, BREACH_PARAM_END-terminated */
-  const void *methods;     /* kind-specific table, starting with a version */
+  const void *methods;     /* kind-specific table, starting with a
+                              struct breach_methods */
+  /* Parameters for the conformance driver and `breach plugins -d`, as a
+   * YAML flow map ("{from: a, to: b}"), for a plugin whose parameters have
+   * no defaults; NULL: the schema's defaults.  Since ABI 2.0. */
+  const char *example;
 };
+
+struct breach_env;
+
+/* The head every kind's method table starts with (as PipeWire's SPA
+ * interfaces and SQLite's sqlite3_vfs do).  `size` is the size of the
+ * whole table as the plugin was built, so that the kernel calls a member
+ * appended in a later minor only when the table holds it (BREACH_HAS). */
+struct breach_methods {
+  uint32_t version;        /* the kind's table version at build time */
+  uint32_t size;           /* sizeof the kind's table at build time */
+  size_t state_size;       /* zeroed bytes the kernel allocates for state */
+  /* Read parameters into state; modules and transfers also declare their
+   * fields here (no field data exist yet).  Optional for laws, required
+   * for modules and transfers. */
+  int (*init)(void *state, const struct breach_env *env);
+  void (*destroy)(void *state);  /* optional */
+};
+
+/* The head of a table of type `type` (a struct breach_<kind>_methods) at
+ * version `ver`, with state of `state_bytes`: the one way to fill it. */
+#define BREACH_METHODS_HEAD(type, ver, state_bytes, init_fn, destroy_fn)      \
+  {.version = (ver), .size = (uint32_t)sizeof(type),                          \
+   .state_size = (state_bytes), .init = (init_fn), .destroy = (destroy_fn)}
+
+/* Whether the method table `table` (a pointer to a kind's table) holds a
+ * non-NULL `member`: the guard before every optional call. */
+#define BREACH_HAS(table, member)                                             \
+  ((table)->head.size >=                                                      \
+       offsetof(__typeof__(*(table)), member) + sizeof((table)->member) &&    \
+   (table)->member != NULL)
 
 /* Name of the one symbol every plugin exports. */
 #define BREACH_PLUGIN_SYMBOL "breach_plugin_entry"
@@ -304,6 +368,56 @@ struct breach_instance {
 BREACH_EXPORT const char *breach_kind_name(enum breach_kind kind);
 
 /* ------------------------------------------------------------------------ */
+/* What every plugin receives at init; valid until destroy.                   */
+
+typedef struct breach_output breach_output;
+typedef struct breach_series breach_series;
+typedef struct breach_checkpoint breach_checkpoint;
+
+/* Quantities every plugin of a run must agree on: the scene's `physics:`
+ * section, with its defaults.  A plugin reads them through
+ * breach_physics_double / breach_physics_gravity, which also check a
+ * plugin parameter that repeats one of them. */
+struct breach_physics {
+  uint32_t size;           /* sizeof(struct breach_physics) of the kernel */
+  int dim;                 /* mesh dimension (0 for laws created alone) */
+  double gravity[3];       /* [m/s^2] (0, -9.81) in 2D, (0, 0, -9.81) in 3D */
+  double water_density;    /* [kg/m^3] */
+  double water_viscosity;  /* [Pa s] dynamic */
+};
+
+struct breach_env {
+  uint32_t version;        /* BREACH_ENV_VERSION */
+  uint32_t size;           /* sizeof(struct breach_env) of the kernel */
+  breach_ctx *ctx;
+  const char *name;        /* instance name in the scene (laws: the owner) */
+  const breach_params *params;
+  const breach_snode *node;   /* the instance's whole scene entry, or NULL */
+  const struct breach_physics *physics;
+  /* Modules and transfers only (NULL for laws): */
+  const struct breach_mesh *mesh;
+  breach_fields *fields;   /* this instance's view: names pass through the
+                              scene's `fields:` bindings */
+  breach_output *output;   /* set before start */
+  const char *output_dir;  /* where this run writes */
+};
+#define BREACH_ENV_VERSION 2u
+
+/* [SI] physics quantity `key` ("water_density", "water_viscosity") for a
+ * plugin whose own parameter `param` (NULL: none) may repeat it: the
+ * scene's physics value, or the parameter where only the parameter is
+ * given; both given and different is BREACH_ERR_INPUT with both scene
+ * locations. */
+BREACH_EXPORT int breach_physics_double(const struct breach_env *env,
+                                        const char *key, const char *param,
+                                        double *value);
+/* [m/s^2] gravity, dim values, likewise checked against the plugin's
+ * parameter `param` (NULL: none): a DOUBLE parameter is the magnitude
+ * pointing down the last axis, a VECTOR the vector itself. */
+BREACH_EXPORT int breach_physics_gravity(const struct breach_env *env,
+                                         const char *param, double *g);
+
+/* ------------------------------------------------------------------------ */
 /* Kind `resistance`: the porous drag law i(|u|).                            */
 
 /* One batch of points at which to evaluate a law. */
@@ -317,10 +431,7 @@ struct breach_resistance_batch {
 };
 
 struct breach_resistance_methods {
-  uint32_t version;        /* BREACH_RESISTANCE_VERSION */
-  size_t state_size;
-  /* Read parameters into state.  Optional. */
-  int (*init)(void *state, const breach_params *params, breach_ctx *ctx);
+  struct breach_methods head;  /* version BREACH_RESISTANCE_VERSION */
   /* [Pa/m] magnitude of the pressure drop per length, |i|, n values.
    * Required.  Must be 0 where porosity is 1 and never negative. */
   int (*drop)(const void *state, const struct breach_resistance_batch *in,
@@ -333,9 +444,12 @@ struct breach_resistance_methods {
    * independent of |u|.  Optional (NULL: the law is not quadratic). */
   int (*quadratic)(const void *state, const struct breach_resistance_batch *in,
                    double *a, double *b, breach_ctx *ctx);
-  void (*destroy)(void *state);  /* optional */
 };
-#define BREACH_RESISTANCE_VERSION 1u
+#define BREACH_RESISTANCE_VERSION 2u
+#define BREACH_RESISTANCE_HEAD(state_bytes, init_fn, destroy_fn)              \
+  BREACH_METHODS_HEAD(struct breach_resistance_methods,                       \
+                      BREACH_RESISTANCE_VERSION, state_bytes, init_fn,        \
+                      destroy_fn)
 
 /* What breach_resistance_eval fills; any pointer may be NULL. */
 struct breach_resistance_result {
@@ -349,10 +463,21 @@ struct breach_resistance_result {
  * fallbacks for optional methods.  Checks the results are finite and
  * non-negative and names the first bad point otherwise.  Uses the
  * context's scratch memory: call it once per batch from one thread, not
- * inside a parallel region. */
-BREACH_EXPORT int breach_resistance_eval(const struct breach_instance *law,
-                                         const struct breach_resistance_batch *in,
-                                         const struct breach_resistance_result *out);
+ * inside a parallel region.  The inline wrapper passes the
+ * structures' sizes as the caller was built. */
+BREACH_EXPORT int
+breach_resistance_eval_sized(const struct breach_instance *law,
+                             const struct breach_resistance_batch *in,
+                             size_t in_size,
+                             const struct breach_resistance_result *out,
+                             size_t out_size);
+static inline int
+breach_resistance_eval(const struct breach_instance *law,
+                       const struct breach_resistance_batch *in,
+                       const struct breach_resistance_result *out)
+{
+  return breach_resistance_eval_sized(law, in, sizeof *in, out, sizeof *out);
+}
 
 /* ------------------------------------------------------------------------ */
 /* Kind `constitutive`: apparent viscosity of a structural material.         */
@@ -361,15 +486,13 @@ BREACH_EXPORT int breach_resistance_eval(const struct breach_instance *law,
 struct breach_constitutive_batch {
   size_t n;
   const double *strain_rate; /* [1/s] equivalent rate sqrt(2 D:D) >= 0 */
-  const double *pressure;    /* [Pa] effective pressure p' = p_s - p_w (laws
-                                clip p' < 0 to 0 where they depend on it) */
+  const double *pressure;    /* [Pa] effective pressure p' (laws clip
+                                p' < 0 to 0 where they depend on it) */
 };
 
 struct breach_constitutive_methods {
-  uint32_t version;          /* BREACH_CONSTITUTIVE_VERSION */
-  size_t state_size;
-  /* Read parameters into state (angles arrive in radians).  Optional. */
-  int (*init)(void *state, const breach_params *params, breach_ctx *ctx);
+  struct breach_methods head;  /* version BREACH_CONSTITUTIVE_VERSION;
+                                  angles arrive in radians at init */
   /* [Pa s] apparent viscosity, n values, finite and positive also at a
    * zero strain rate (the regularised limit).  Required. */
   int (*viscosity)(const void *state, const struct breach_constitutive_batch *in,
@@ -380,9 +503,12 @@ struct breach_constitutive_methods {
   int (*derivatives)(const void *state,
                      const struct breach_constitutive_batch *in,
                      double *dmu_drate, double *dmu_dpressure, breach_ctx *ctx);
-  void (*destroy)(void *state);  /* optional */
 };
-#define BREACH_CONSTITUTIVE_VERSION 1u
+#define BREACH_CONSTITUTIVE_VERSION 2u
+#define BREACH_CONSTITUTIVE_HEAD(state_bytes, init_fn, destroy_fn)            \
+  BREACH_METHODS_HEAD(struct breach_constitutive_methods,                     \
+                      BREACH_CONSTITUTIVE_VERSION, state_bytes, init_fn,      \
+                      destroy_fn)
 
 /* What breach_constitutive_eval fills; any pointer may be NULL. */
 struct breach_constitutive_result {
@@ -394,32 +520,24 @@ struct breach_constitutive_result {
 /* Evaluate a constitutive-law instance over a batch with the kernel's
  * fallbacks; checks inputs (rate >= 0, finite) and outputs (viscosity
  * finite and > 0) and names the first bad point.  Uses the context's
- * scratch memory: one batch at a time, not inside a parallel region. */
+ * scratch memory: one batch at a time, not inside a parallel region.  The
+ * inline wrapper passes the structures' sizes as the caller was built. */
 BREACH_EXPORT int
+breach_constitutive_eval_sized(const struct breach_instance *law,
+                               const struct breach_constitutive_batch *in,
+                               size_t in_size,
+                               const struct breach_constitutive_result *out,
+                               size_t out_size);
+static inline int
 breach_constitutive_eval(const struct breach_instance *law,
                          const struct breach_constitutive_batch *in,
-                         const struct breach_constitutive_result *out);
+                         const struct breach_constitutive_result *out)
+{
+  return breach_constitutive_eval_sized(law, in, sizeof *in, out, sizeof *out);
+}
 
 /* ------------------------------------------------------------------------ */
 /* Kernel services for modules and transfers.                                 */
-
-typedef struct breach_output breach_output;
-typedef struct breach_series breach_series;
-typedef struct breach_checkpoint breach_checkpoint;
-
-/* What a module or transfer receives at creation; valid until destroy. */
-struct breach_env {
-  uint32_t version;        /* BREACH_ENV_VERSION */
-  breach_ctx *ctx;
-  const char *name;        /* instance name in the scene */
-  const struct breach_mesh *mesh;
-  breach_fields *fields;
-  const breach_params *params;
-  const breach_snode *node;   /* the instance's whole scene entry */
-  breach_output *output;
-  const char *output_dir;     /* where this run writes */
-};
-#define BREACH_ENV_VERSION 1u
 
 /* A CSV time series in the output directory: `columns` comma separated
  * ("t,inflow,outflow"), one row per breach_series_row.  Rows are written on
@@ -447,47 +565,69 @@ BREACH_EXPORT int breach_field_check_finite(breach_ctx *ctx,
 /* Kind `module`: a physics solver the scheduler advances.                   */
 
 struct breach_module_methods {
-  uint32_t version;        /* BREACH_MODULE_VERSION */
-  size_t state_size;
-  /* Read parameters, declare fields.  No field data exist yet. */
-  int (*create)(void *state, const struct breach_env *env);
+  struct breach_methods head;  /* version BREACH_MODULE_VERSION; init reads
+                                  parameters and declares fields */
   /* Fields are allocated: set initial conditions at time t0.  Optional. */
-  int (*init)(void *state, double t0);
+  int (*start)(void *state, double t0);
   /* [s] largest stable step from time t; INFINITY when unlimited.
    * Optional (NULL: unlimited). */
   int (*stable_dt)(void *state, double t, double *dt);
-  /* Advance from t to t + dt.  Return BREACH_RETRY to reject the step. */
+  /* Advance from t to t + dt.  Return BREACH_RETRY to reject the step.
+   * Required. */
   int (*advance)(void *state, double t, double dt);
   /* The step that ended at t was accepted.  Optional. */
   int (*accept)(void *state, double t);
-  /* The step is being undone: restore internal state to time t.  Fields with
-   * BREACH_FIELD_STATE are restored by the kernel.  Optional. */
+  /* The step is being undone: restore internal state to time t.  Fields
+   * the module writes are restored by the kernel (except RECOMPUTED
+   * ones).  Optional. */
   int (*rollback)(void *state, double t);
   /* An output time: write module-specific output.  Optional. */
   int (*output)(void *state, double t);
   /* Save / restore state kept outside fields.  Optional. */
   int (*save)(void *state, breach_checkpoint *cp);
   int (*load)(void *state, breach_checkpoint *cp);
-  /* Print end-of-run figures (timers, counters) through the logger. */
+  /* Print end-of-run figures (timers, counters) through the logger.
+   * Optional. */
   void (*report)(void *state);
-  void (*destroy)(void *state);  /* optional */
+  /* [m/s] the largest speed of the module's material at the end of its
+   * last accepted step (0: at rest), for sub-cycling policies that wait
+   * for motion.  Optional (NULL: the module's motion is unknown). */
+  int (*motion)(void *state, double *speed);
 };
-#define BREACH_MODULE_VERSION 1u
+#define BREACH_MODULE_VERSION 2u
+#define BREACH_MODULE_HEAD(state_bytes, init_fn, destroy_fn)                  \
+  BREACH_METHODS_HEAD(struct breach_module_methods, BREACH_MODULE_VERSION,    \
+                      state_bytes, init_fn, destroy_fn)
 
 /* ------------------------------------------------------------------------ */
 /* Kind `transfer`: moves data between modules after one of them advanced.    */
 
+/* A transfer has the life cycle of a module: the fields it writes are
+ * restored on rollback like a module's, and what it keeps besides fields
+ * it saves in checkpoints and restores on rollback itself. */
 struct breach_transfer_methods {
-  uint32_t version;        /* BREACH_TRANSFER_VERSION */
-  size_t state_size;
-  int (*create)(void *state, const struct breach_env *env);
+  struct breach_methods head;  /* version BREACH_TRANSFER_VERSION; init
+                                  reads parameters and declares fields */
   /* Fields are allocated.  Optional. */
-  int (*init)(void *state);
-  int (*apply)(void *state, double t);
-  void (*destroy)(void *state);  /* optional */
+  int (*start)(void *state, double t0);
+  /* Move data after the module it follows advanced from t - dt to t.
+   * Return BREACH_RETRY to reject the step.  Required. */
+  int (*apply)(void *state, double t, double dt);
+  /* The step that ended at t was accepted.  Optional. */
+  int (*accept)(void *state, double t);
+  /* The step is being undone back to time t.  Optional. */
+  int (*rollback)(void *state, double t);
+  /* Save / restore state kept outside fields.  Optional. */
+  int (*save)(void *state, breach_checkpoint *cp);
+  int (*load)(void *state, breach_checkpoint *cp);
+  /* Print end-of-run figures through the logger.  Optional. */
+  void (*report)(void *state);
 };
-#define BREACH_TRANSFER_VERSION 1u
-
+#define BREACH_TRANSFER_VERSION 2u
+#define BREACH_TRANSFER_HEAD(state_bytes, init_fn, destroy_fn)                \
+  BREACH_METHODS_HEAD(struct breach_transfer_methods,                         \
+                      BREACH_TRANSFER_VERSION, state_bytes, init_fn,          \
+                      destroy_fn)
 /* ------------------------------------------------------------------------ */
 /* Sparse linear algebra.                                                    */
 

@@ -34,9 +34,9 @@ static const struct breach_param bingham_params[] = {
   BREACH_PARAM_END,
 };
 
-static int bingham_init(void *state, const breach_params *params,
-                        breach_ctx *ctx)
+static int bingham_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
   struct bingham *s = state;
   s->mu = breach_param_double(params, "viscosity");
   s->tau_y = breach_param_double(params, "yield_stress");
@@ -69,9 +69,7 @@ static int bingham_derivatives(const void *state,
 }
 
 static const struct breach_constitutive_methods bingham_methods = {
-  .version = BREACH_CONSTITUTIVE_VERSION,
-  .state_size = sizeof(struct bingham),
-  .init = bingham_init,
+  .head = BREACH_CONSTITUTIVE_HEAD(sizeof(struct bingham), bingham_init, NULL),
   .viscosity = bingham_viscosity,
   .derivatives = bingham_derivatives,
 };

@@ -71,9 +71,10 @@ static const struct breach_param mu_of_i_params[] = {
   BREACH_PARAM_END,
 };
 
-static int mu_of_i_init(void *state, const breach_params *params,
-                        breach_ctx *ctx)
+static int mu_of_i_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
+  breach_ctx *ctx = env->ctx;
   struct mu_of_i *s = state;
   double theta_s = breach_param_angle(params, "friction_deg");
   double theta_2 = breach_param_angle(params, "friction_limit_deg");
@@ -145,9 +146,7 @@ static int mu_of_i_derivatives(const void *state,
 }
 
 static const struct breach_constitutive_methods mu_of_i_methods = {
-  .version = BREACH_CONSTITUTIVE_VERSION,
-  .state_size = sizeof(struct mu_of_i),
-  .init = mu_of_i_init,
+  .head = BREACH_CONSTITUTIVE_HEAD(sizeof(struct mu_of_i), mu_of_i_init, NULL),
   .viscosity = mu_of_i_viscosity,
   .derivatives = mu_of_i_derivatives,
 };

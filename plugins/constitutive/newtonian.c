@@ -22,9 +22,9 @@ static const struct breach_param newtonian_params[] = {
   BREACH_PARAM_END,
 };
 
-static int newtonian_init(void *state, const breach_params *params,
-                          breach_ctx *ctx)
+static int newtonian_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
   struct newtonian *s = state;
   s->mu = breach_param_double(params, "viscosity");
   return BREACH_OK;
@@ -52,9 +52,7 @@ static int newtonian_derivatives(const void *state,
 }
 
 static const struct breach_constitutive_methods newtonian_methods = {
-  .version = BREACH_CONSTITUTIVE_VERSION,
-  .state_size = sizeof(struct newtonian),
-  .init = newtonian_init,
+  .head = BREACH_CONSTITUTIVE_HEAD(sizeof(struct newtonian), newtonian_init, NULL),
   .viscosity = newtonian_viscosity,
   .derivatives = newtonian_derivatives,
 };

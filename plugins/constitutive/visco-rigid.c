@@ -47,9 +47,9 @@ static const struct breach_param visco_rigid_params[] = {
   BREACH_PARAM_END,
 };
 
-static int visco_rigid_init(void *state, const breach_params *params,
-                            breach_ctx *ctx)
+static int visco_rigid_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
   struct visco_rigid *s = state;
   s->mu = breach_param_double(params, "viscosity");
   s->tan_phi = tan(breach_param_angle(params, "friction_deg"));
@@ -95,9 +95,7 @@ static int visco_rigid_derivatives(const void *state,
 }
 
 static const struct breach_constitutive_methods visco_rigid_methods = {
-  .version = BREACH_CONSTITUTIVE_VERSION,
-  .state_size = sizeof(struct visco_rigid),
-  .init = visco_rigid_init,
+  .head = BREACH_CONSTITUTIVE_HEAD(sizeof(struct visco_rigid), visco_rigid_init, NULL),
   .viscosity = visco_rigid_viscosity,
   .derivatives = visco_rigid_derivatives,
 };

@@ -91,7 +91,7 @@ static int declare(struct fluid *f, const char *name, int ncomp,
   return breach_fields_declare(f->env->fields, &spec, f->name);
 }
 
-static int fluid_create(void *state, const struct breach_env *env)
+static int fluid_init(void *state, const struct breach_env *env)
 {
   struct fluid *f = state;
   f->env = env;
@@ -212,7 +212,7 @@ static int check_materials(struct fluid *f)
   return BREACH_OK;
 }
 
-static int fluid_init(void *state, double t0)
+static int fluid_start(void *state, double t0)
 {
   struct fluid *f = state;
   const breach_params *prm = f->env->params;
@@ -395,17 +395,14 @@ static void fluid_destroy(void *state)
 }
 
 static const struct breach_module_methods fluid_methods = {
-  .version = BREACH_MODULE_VERSION,
-  .state_size = sizeof(struct fluid),
-  .create = fluid_create,
-  .init = fluid_init,
+  .head = BREACH_MODULE_HEAD(sizeof(struct fluid), fluid_init, fluid_destroy),
+  .start = fluid_start,
   .stable_dt = fluid_stable_dt,
   .advance = fluid_advance,
   .accept = fluid_accept,
   .save = fluid_save,
   .load = fluid_load,
   .report = fluid_report,
-  .destroy = fluid_destroy,
 };
 
 static const struct breach_plugin fluid_plugin = {

@@ -84,9 +84,10 @@ static int custom_check_clear_water(const struct custom *s, const char *where,
   return BREACH_OK;
 }
 
-static int custom_init(void *state, const breach_params *params,
-                       breach_ctx *ctx)
+static int custom_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
+  breach_ctx *ctx = env->ctx;
   struct custom *s = state;
   const char *text = breach_param_string(params, "drop");
   const char *where = breach_snode_where(breach_param_node(params, "drop"));
@@ -142,12 +143,9 @@ static int custom_slope(const void *state,
 }
 
 static const struct breach_resistance_methods custom_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct custom),
-  .init = custom_init,
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct custom), custom_init, custom_destroy),
   .drop = custom_drop,
   .slope = custom_slope,
-  .destroy = custom_destroy,
 };
 
 static const struct breach_plugin custom_plugin = {

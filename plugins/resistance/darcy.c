@@ -23,9 +23,10 @@ static const struct breach_param darcy_params[] = {
   BREACH_PARAM_END,
 };
 
-static int darcy_init(void *state, const breach_params *params,
-                      breach_ctx *ctx)
+static int darcy_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
+  breach_ctx *ctx = env->ctx;
   struct darcy *s = state;
   s->kozeny = breach_param_double(params, "kozeny");
   s->permeability = breach_param_double(params, "permeability");
@@ -76,9 +77,7 @@ static int darcy_quadratic(const void *state,
 }
 
 static const struct breach_resistance_methods darcy_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct darcy),
-  .init = darcy_init,
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct darcy), darcy_init, NULL),
   .drop = darcy_drop,
   .slope = darcy_slope,
   .quadratic = darcy_quadratic,

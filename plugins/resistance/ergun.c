@@ -32,9 +32,9 @@ static const struct breach_param ergun_params[] = {
   BREACH_PARAM_END,
 };
 
-static int ergun_init(void *state, const breach_params *params,
-                      breach_ctx *ctx)
+static int ergun_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
   struct ergun *s = state;
   s->c1 = breach_param_double(params, "viscous");
   s->c2 = breach_param_double(params, "inertial");
@@ -85,9 +85,7 @@ static int ergun_quadratic(const void *state,
 }
 
 static const struct breach_resistance_methods ergun_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct ergun),
-  .init = ergun_init,
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct ergun), ergun_init, NULL),
   .drop = ergun_drop,
   .slope = ergun_slope,
   .quadratic = ergun_quadratic,

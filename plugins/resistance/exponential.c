@@ -22,9 +22,10 @@ static const struct breach_param exponential_params[] = {
   BREACH_PARAM_END,
 };
 
-static int exponential_init(void *state, const breach_params *params,
-                            breach_ctx *ctx)
+static int exponential_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
+  breach_ctx *ctx = env->ctx;
   struct exponential *s = state;
   s->gamma = breach_param_double(params, "gamma");
   s->eta = breach_param_double(params, "eta");
@@ -60,9 +61,7 @@ static int exponential_slope(const void *state,
 }
 
 static const struct breach_resistance_methods exponential_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct exponential),
-  .init = exponential_init,
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct exponential), exponential_init, NULL),
   .drop = exponential_drop,
   .slope = exponential_slope,
 };

@@ -39,9 +39,9 @@ static const struct breach_param forchheimer_params[] = {
   BREACH_PARAM_END,
 };
 
-static int forchheimer_init(void *state, const breach_params *params,
-                            breach_ctx *ctx)
+static int forchheimer_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
   struct forchheimer *s = state;
   s->alpha = breach_param_double(params, "alpha");
   s->beta = breach_param_double(params, "beta");
@@ -101,9 +101,7 @@ static int forchheimer_quadratic(const void *state,
 }
 
 static const struct breach_resistance_methods forchheimer_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct forchheimer),
-  .init = forchheimer_init,
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct forchheimer), forchheimer_init, NULL),
   .drop = forchheimer_drop,
   .slope = forchheimer_slope,
   .quadratic = forchheimer_quadratic,

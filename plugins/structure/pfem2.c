@@ -196,7 +196,7 @@ static int declare(const struct breach_env *env, const char *name,
   return breach_fields_declare(env->fields, &spec, env->name);
 }
 
-static int pfem2_create(void *state, const struct breach_env *env)
+static int pfem2_init(void *state, const struct breach_env *env)
 {
   struct pfem2 *s = state;
   s->env = env;
@@ -349,7 +349,7 @@ static int check_runaway(struct pfem2 *s, double t, double dt)
                       worst, s->max_speed);
 }
 
-static int pfem2_init(void *state, double t0)
+static int pfem2_start(void *state, double t0)
 {
   struct pfem2 *s = state;
   const struct breach_mesh *m = s->mesh;
@@ -652,17 +652,14 @@ static void pfem2_destroy(void *state)
 }
 
 static const struct breach_module_methods pfem2_methods = {
-  .version = BREACH_MODULE_VERSION,
-  .state_size = sizeof(struct pfem2),
-  .create = pfem2_create,
-  .init = pfem2_init,
+  .head = BREACH_MODULE_HEAD(sizeof(struct pfem2), pfem2_init, pfem2_destroy),
+  .start = pfem2_start,
   .stable_dt = pfem2_stable_dt,
   .advance = pfem2_advance,
   .accept = pfem2_accept,
   .save = pfem2_save,
   .load = pfem2_load,
   .report = pfem2_report,
-  .destroy = pfem2_destroy,
 };
 
 static const struct breach_plugin pfem2_plugin = {

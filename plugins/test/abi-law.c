@@ -15,7 +15,7 @@ static int abi_drop(const void *state, const struct breach_resistance_batch *in,
 }
 
 static const struct breach_resistance_methods abi_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
+  .head = BREACH_RESISTANCE_HEAD(0, NULL, NULL),
   .drop = abi_drop,
 };
 

@@ -67,7 +67,7 @@ static const struct breach_param decay_params[] = {
 #define DECAY_LAW_DENSITY 1000.0
 #define DECAY_LAW_VISCOSITY 1.0e-3
 
-static int decay_create(void *state, const struct breach_env *env)
+static int decay_init(void *state, const struct breach_env *env)
 {
   struct decay *d = state;
   d->env = env;
@@ -87,7 +87,7 @@ static int decay_create(void *state, const struct breach_env *env)
   return breach_fields_declare(env->fields, &spec, env->name);
 }
 
-static int decay_init(void *state, double t0)
+static int decay_start(void *state, double t0)
 {
   struct decay *d = state;
   d->u = breach_fields_find(d->env->fields,
@@ -197,17 +197,14 @@ static void decay_destroy(void *state)
 }
 
 static const struct breach_module_methods decay_methods = {
-  .version = BREACH_MODULE_VERSION,
-  .state_size = sizeof(struct decay),
-  .create = decay_create,
-  .init = decay_init,
+  .head = BREACH_MODULE_HEAD(sizeof(struct decay), decay_init, decay_destroy),
+  .start = decay_start,
   .stable_dt = decay_stable_dt,
   .advance = decay_advance,
   .accept = decay_accept,
   .save = decay_save,
   .load = decay_load,
   .report = decay_report,
-  .destroy = decay_destroy,
 };
 
 static const struct breach_plugin decay_plugin = {

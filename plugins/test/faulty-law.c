@@ -20,8 +20,10 @@ static const struct breach_param faulty_params[] = {
   BREACH_PARAM_END,
 };
 
-static int faulty_init(void *state, const breach_params *params, breach_ctx *ctx)
+static int faulty_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
+  breach_ctx *ctx = env->ctx;
   struct faulty *f = state;
   const char *mode = breach_param_string(params, "fault");
   for (int k = 0; k < 4; k++)
@@ -49,9 +51,7 @@ static int faulty_drop(const void *state, const struct breach_resistance_batch *
 }
 
 static const struct breach_resistance_methods faulty_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct faulty),
-  .init = faulty_init,
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct faulty), faulty_init, NULL),
   .drop = faulty_drop,
 };
 

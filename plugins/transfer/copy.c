@@ -26,7 +26,7 @@ static const struct breach_param copy_params[] = {
   BREACH_PARAM_END,
 };
 
-static int copy_create(void *state, const struct breach_env *env)
+static int copy_init(void *state, const struct breach_env *env)
 {
   struct copy *c = state;
   c->env = env;
@@ -53,7 +53,7 @@ static int copy_create(void *state, const struct breach_env *env)
 }
 
 /* Fields exist once every module was created. */
-static int copy_init(void *state)
+static int copy_start(void *state, double t0)
 {
   struct copy *c = state;
   c->from = breach_fields_find(c->env->fields, c->from_name);
@@ -64,7 +64,7 @@ static int copy_init(void *state)
   return BREACH_OK;
 }
 
-static int copy_apply(void *state, double t)
+static int copy_apply(void *state, double t, double dt)
 {
   struct copy *c = state;
   const double *src = breach_field_data(c->from, 0);
@@ -74,14 +74,13 @@ static int copy_apply(void *state, double t)
 #pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; i++) dst[i] = c->scale * src[i];
   (void)t;
+  (void)dt;
   return BREACH_OK;
 }
 
 static const struct breach_transfer_methods copy_methods = {
-  .version = BREACH_TRANSFER_VERSION,
-  .state_size = sizeof(struct copy),
-  .create = copy_create,
-  .init = copy_init,
+  .head = BREACH_TRANSFER_HEAD(sizeof(struct copy), copy_init, NULL),
+  .start = copy_start,
   .apply = copy_apply,
 };
 

@@ -47,10 +47,10 @@ fi
 for name in ergun darcy forchheimer exponential custom copy test-decay; do
   grep -q " $name " "$tmp/plugins" || fail "breach plugins does not list $name"
 done
-grep -q "ABI 2.0" "$tmp/plugins" || fail "breach plugins does not flag test-abi"
+grep -q "ABI 3.0" "$tmp/plugins" || fail "breach plugins does not flag test-abi"
 "$breach" plugins -d ergun | grep -q "diameter\|porosity\|constant" ||
   fail "breach plugins -d ergun shows no parameters"
-"$breach" version | grep -q "plugin ABI 1.1" || fail "breach version"
+"$breach" version | grep -q "plugin ABI 2.0" || fail "breach version"
 "$breach" check "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" >/dev/null 2>&1 ||
   fail "breach check on the demo failed"
 for ex in dam-a1 dam-b1 settlement; do
@@ -75,7 +75,7 @@ expect_error "truncated msh" "truncated.msh" check "$data/truncated-mesh.yaml"
 expect_error "corrupt mdpa" "corrupt.mdpa:[0-9]+" check "$data/corrupt-mdpa.yaml"
 expect_error "inverted element" "inverted.msh.*element [0-9]+.*inverted" check "$data/inverted-mesh.yaml"
 expect_error "missing plugin" "missing-plugin.yaml:[0-9]+:[0-9]+: no module plugin 'fluid-levelsett'" check "$data/missing-plugin.yaml"
-expect_error "plugin of another ABI" "abi-plugin.yaml:[0-9]+:[0-9]+: .*ABI 2.0" check "$data/abi-plugin.yaml"
+expect_error "plugin of another ABI" "abi-plugin.yaml:[0-9]+:[0-9]+: .*ABI 3.0" check "$data/abi-plugin.yaml"
 expect_error "plugin error" "injected error in drop" run -p none -o "$tmp/plugin-error" "$data/plugin-error.yaml"
 expect_error "plugin NaN" "NaN at point" run -p none -o "$tmp/plugin-nan" "$data/plugin-nan.yaml"
 expect_error "water outside the mesh" "fluid-water-outside.yaml:[0-9]+:[0-9]+: fluid-levelset: initial water box 0.*holds no node" run -p none -f -o "$tmp/water-outside" "$data/fluid-water-outside.yaml"

@@ -66,8 +66,7 @@ static int law_derivatives(const void *state,
 }
 
 static const struct breach_constitutive_methods viscosity_only = {
-  .version = BREACH_CONSTITUTIVE_VERSION,
-  .state_size = sizeof(struct law),
+  .head = BREACH_CONSTITUTIVE_HEAD(sizeof(struct law), NULL, NULL),
   .viscosity = law_viscosity,
 };
 static const struct breach_plugin viscosity_only_plugin = {
@@ -77,8 +76,7 @@ static const struct breach_plugin viscosity_only_plugin = {
   .methods = &viscosity_only,
 };
 static const struct breach_constitutive_methods with_derivatives = {
-  .version = BREACH_CONSTITUTIVE_VERSION,
-  .state_size = sizeof(struct law),
+  .head = BREACH_CONSTITUTIVE_HEAD(sizeof(struct law), NULL, NULL),
   .viscosity = law_viscosity,
   .derivatives = law_derivatives,
 };
@@ -89,7 +87,7 @@ static const struct breach_plugin with_derivatives_plugin = {
   .methods = &with_derivatives,
 };
 static const struct breach_constitutive_methods no_viscosity = {
-  .version = BREACH_CONSTITUTIVE_VERSION,
+  .head = BREACH_CONSTITUTIVE_HEAD(0, NULL, NULL),
 };
 static const struct breach_plugin no_viscosity_plugin = {
   .abi = BREACH_ABI,
@@ -197,7 +195,7 @@ int main(void)
   struct breach_instance empty = {.plugin = &no_viscosity_plugin,
                                   .state = &state, .ctx = ctx};
   T_ERR(ctx, breach_constitutive_eval(&empty, &in, &out), BREACH_ERR_PLUGIN,
-        "constitutive 'empty': method table version 1 without viscosity");
+        "constitutive 'empty': method table version 2 without viscosity");
   struct breach_instance wrong = {.plugin = &wrong_kind_plugin,
                                   .state = &state, .ctx = ctx};
   T_ERR(ctx, breach_constitutive_eval(&wrong, &in, &out), BREACH_ERR_ARG,

@@ -2,6 +2,8 @@
 #include "ctx.h"
 #include "test.h"
 
+#include <breach/plugin.h>
+
 #include <string.h>
 
 struct captured {
@@ -31,7 +33,22 @@ int main(void)
   T_CHECK(strcmp(breach_status_name(BREACH_ERR_NOMEM), "BREACH_ERR_NOMEM") == 0);
   T_CHECK(strcmp(breach_status_text(BREACH_RETRY), "step rejected; retry with "
                  "a smaller time step") == 0);
-  T_CHECK(BREACH_ABI == ((1u << 16) | 1u));
+  T_CHECK(BREACH_ABI == ((2u << 16) | 0u));
+  /* ABI 2.0 layouts: a change here is a change of the plugin ABI */
+  T_CHECK(sizeof(struct breach_methods) == 32);
+  T_CHECK(offsetof(struct breach_methods, size) == 4);
+  T_CHECK(offsetof(struct breach_methods, init) == 16);
+  T_CHECK(offsetof(struct breach_resistance_methods, drop) == 32);
+  T_CHECK(offsetof(struct breach_constitutive_methods, viscosity) == 32);
+  T_CHECK(offsetof(struct breach_module_methods, start) == 32);
+  T_CHECK(offsetof(struct breach_transfer_methods, apply) == 40);
+  T_CHECK(sizeof(struct breach_module_methods) == 32 + 10 * 8);
+  T_CHECK(sizeof(struct breach_transfer_methods) == 32 + 7 * 8);
+  T_CHECK(offsetof(struct breach_plugin, example) == 48);
+  T_CHECK(offsetof(struct breach_env, physics) == 40);
+  T_CHECK(BREACH_RESISTANCE_VERSION == 2 && BREACH_CONSTITUTIVE_VERSION == 2 &&
+          BREACH_MODULE_VERSION == 2 && BREACH_TRANSFER_VERSION == 2 &&
+          BREACH_ENV_VERSION == 2);
 
   T_ERR(ctx, fails_with_check(ctx, -1), BREACH_ERR_INPUT, "scene.yaml:3:7");
   T_CHECK(breach_error_code(ctx) == 0);

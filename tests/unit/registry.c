@@ -7,7 +7,7 @@
 #include <string.h>
 
 struct listing {
-  int usable, unusable, test_abi_refused;
+  int usable, unusable, test_abi_refused, test_future_refused;
 };
 
 static void count_entry(void *user, const struct breach_plugin_entry *e)
@@ -17,8 +17,11 @@ static void count_entry(void *user, const struct breach_plugin_entry *e)
     l->usable++;
   } else {
     l->unusable++;
-    if (strstr(e->path, "resistance-test-abi") && strstr(e->error, "ABI 2.0"))
+    if (strstr(e->path, "resistance-test-abi") && strstr(e->error, "ABI 3.0"))
       l->test_abi_refused++;
+    if (strstr(e->path, "resistance-test-future") &&
+        strstr(e->error, "method table version 3"))
+      l->test_future_refused++;
   }
 }
 
@@ -50,7 +53,10 @@ int main(void)
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_MODULE, "nonexistent-solver", &p),
         BREACH_ERR_PLUGIN, "BREACH_PLUGIN_PATH");
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "test-abi", &p),
-        BREACH_ERR_ABI, "built for breach ABI 2.0; this kernel has ABI 1.1");
+        BREACH_ERR_ABI, "built for breach ABI 3.0; this kernel has ABI 2.0");
+  T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "test-future", &p),
+        BREACH_ERR_ABI, "has method table version 3; this kernel knows "
+        "versions 2 to 2: update breach");
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "../x", &p),
         BREACH_ERR_INPUT, "bad resistance plugin name");
 
@@ -58,6 +64,7 @@ int main(void)
   T_OK(ctx, breach_registry_scan(ctx, count_entry, &l));
   T_CHECK(l.usable >= 7);
   T_CHECK(l.test_abi_refused == 1);
+  T_CHECK(l.test_future_refused == 1);
 
   T_CHECK(breach_kind_from_name("module") == BREACH_KIND_MODULE);
   T_CHECK(breach_kind_from_name("nope") == 0);

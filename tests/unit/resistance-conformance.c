@@ -181,7 +181,7 @@ static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
   shifted.speed = u_lo;
   T_OK(ctx, breach_resistance_eval(m.inst, &shifted, &r_lo));
 
-  bool quad = meth->version >= 1 && meth->quadratic;
+  bool quad = BREACH_HAS(meth, quadratic);
   if (quad) T_OK(ctx, meth->quadratic(m.inst->state, &g->in, a, b, ctx));
 
   struct errors err = {0};

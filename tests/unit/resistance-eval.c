@@ -40,8 +40,7 @@ static int law_drop(const void *state, const struct breach_resistance_batch *in,
 }
 
 static const struct breach_resistance_methods drop_only = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct law),
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct law), NULL, NULL),
   .drop = law_drop,
 };
 static const struct breach_plugin drop_only_plugin = {
@@ -51,13 +50,38 @@ static const struct breach_plugin drop_only_plugin = {
   .methods = &drop_only,
 };
 static const struct breach_resistance_methods no_drop = {
-  .version = BREACH_RESISTANCE_VERSION,
+  .head = BREACH_RESISTANCE_HEAD(0, NULL, NULL),
 };
 static const struct breach_plugin no_drop_plugin = {
   .abi = BREACH_ABI,
   .name = "empty",
   .kind = BREACH_KIND_RESISTANCE,
   .methods = &no_drop,
+};
+
+/* A table as a plugin built against an older minor would have it: its
+ * head's size ends before `slope`.  The member beyond it holds a function
+ * that must never be called (BREACH_HAS guards every optional call). */
+static int slope_called;
+static int never_slope(const void *state,
+                       const struct breach_resistance_batch *in, double *slope,
+                       breach_ctx *ctx)
+{
+  slope_called++;
+  return BREACH_ERR_INTERNAL;
+}
+static const struct breach_resistance_methods short_table = {
+  .head = {.version = BREACH_RESISTANCE_VERSION,
+           .size = offsetof(struct breach_resistance_methods, slope),
+           .state_size = sizeof(struct law)},
+  .drop = law_drop,
+  .slope = never_slope,
+};
+static const struct breach_plugin short_plugin = {
+  .abi = BREACH_ABI,
+  .name = "short",
+  .kind = BREACH_KIND_RESISTANCE,
+  .methods = &short_table,
 };
 
 enum { NP = 24 };
@@ -130,10 +154,20 @@ int main(void)
         "viscosity -1 Pa s must be positive");
   in.viscosity = 1e-3;
 
+  /* the member past the table's size is not called: the slope is the
+   * finite-difference fallback */
+  struct breach_instance shorter = {.plugin = &short_plugin, .state = &state,
+                                    .ctx = ctx};
+  T_CHECK(!BREACH_HAS(&short_table, slope) && BREACH_HAS(&short_table, drop));
+  T_OK(ctx, breach_resistance_eval(&shorter, &in, &out));
+  T_CHECK(slope_called == 0);
+  T_CLOSE(slope[9], (1 - n[9]) * (state.a + 2 * state.b * u[9]),
+          FD_SLOPE_REL_TOL * slope[9]);
+
   struct breach_instance empty = {.plugin = &no_drop_plugin, .state = &state,
                                   .ctx = ctx};
   T_ERR(ctx, breach_resistance_eval(&empty, &in, &out), BREACH_ERR_PLUGIN,
-        "resistance 'empty': method table version 1 without drop");
+        "resistance 'empty': method table version 2 without drop");
 
   breach_ctx_destroy(&ctx);
   return t_done("resistance-eval");

@@ -16,7 +16,7 @@ static const struct breach_param ergun_schema[] = {
 
 static const struct breach_plugin ergun = {
   BREACH_ABI, 1, "ergun", BREACH_KIND_RESISTANCE, "Ergun's law",
-  ergun_schema, NULL,
+  ergun_schema, NULL, NULL,
 };
 
 static const struct breach_param module_schema[] = {

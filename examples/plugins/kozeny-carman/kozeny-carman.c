@@ -28,8 +28,9 @@ static const struct breach_param kc_params[] = {
   BREACH_PARAM_END,
 };
 
-static int kc_init(void *state, const breach_params *params, breach_ctx *ctx)
+static int kc_init(void *state, const struct breach_env *env)
 {
+  const breach_params *params = env->params;
   struct kc *s = state;
   s->theta = breach_param_double(params, "shape_factor");
   return BREACH_OK;
@@ -73,9 +74,7 @@ static int kc_quadratic(const void *state,
 }
 
 static const struct breach_resistance_methods kc_methods = {
-  .version = BREACH_RESISTANCE_VERSION,
-  .state_size = sizeof(struct kc),
-  .init = kc_init,
+  .head = BREACH_RESISTANCE_HEAD(sizeof(struct kc), kc_init, NULL),
   .drop = kc_drop,
   .slope = kc_slope,
   .quadratic = kc_quadratic,
