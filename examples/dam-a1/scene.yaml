@@ -9,8 +9,8 @@
 #   build/breach plot out/dam-a1 --field water_pressure --contour water_level_set
 #   build/breach plot out/dam-a1 --probe floor --y water_pressure
 #
-# The geometry is RECONSTRUCTED (the thesis shows it only in figures; see
-# VALIDATION.md "Dam geometry"): dam height H = 1.0 m, both slopes 1.5H:1V,
+# The geometry is RECONSTRUCTED (the thesis shows it only in figures):
+# dam height H = 1.0 m, both slopes 1.5H:1V,
 # crest 0.3 m, so the base is 3.3 m long; a 1 m reservoir upstream with the
 # inlet (a fixed inflow, as in the thesis' fig. 4.11) on its left, air up to
 # 1.4 m.  Change H, the slopes and the crest by editing the points below

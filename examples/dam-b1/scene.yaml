@@ -22,8 +22,8 @@
 # right side of the air over the crest lets water overtopping the crest
 # leave.
 #
-# The geometry is RECONSTRUCTED (see VALIDATION.md "Dam geometry"): H =
-# 1.0 m, both slopes 1.5H:1V, crest 0.3 m.  Thesis table 4.5 material.
+# The geometry is RECONSTRUCTED (as in examples/dam-a1; the thesis shows
+# it only in figures): H = 1.0 m, both slopes 1.5H:1V, crest 0.3 m.  Thesis table 4.5 material.
 # Element size 0.05 m (steady after about 60 s; 40 s wall on 2 shared
 # cores); the thesis used 0.03 m, and 0.015 m where the water enters:
 # set size: 0.03 for that (about 4 times the wall time).

@@ -1,7 +1,7 @@
-# Settlement of a vertical rockfill face (thesis section 4.2, VALIDATION.md
-# case 2): a 0.8 m wide, 0.6 m high block of rockfill against the left wall
-# of a 2 m x 0.8 m box of air collapses under gravity and settles to a
-# slope.  The rockfill is the visco-rigid law of the thesis (eq. 2.23-2.27)
+# Settlement of a vertical rockfill face (thesis section 4.2): a 0.8 m
+# wide, 0.6 m high block of rockfill against the left wall of a 2 m x
+# 0.8 m box of air collapses under gravity and settles to a slope.  The
+# rockfill is the visco-rigid law of the thesis (eq. 2.23-2.27)
 # with phi = 30 deg; PFEM-2 with 3 layers of air solved around it.  About
 # 5 s on one core.  Then:
 #
