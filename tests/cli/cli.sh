@@ -53,7 +53,7 @@ grep -q "ABI 2.0" "$tmp/plugins" || fail "breach plugins does not flag test-abi"
 "$breach" version | grep -q "plugin ABI 1.1" || fail "breach version"
 "$breach" check "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" >/dev/null 2>&1 ||
   fail "breach check on the demo failed"
-for ex in dam-a1 dam-b1 settlement; do
+for ex in dam-a1 dam-b1 settlement packed-column; do
   "$breach" check "$BREACH_SOURCE_ROOT/examples/$ex/scene.yaml" >/dev/null 2>&1 ||
     fail "breach check on examples/$ex failed"
 done
