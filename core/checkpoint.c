@@ -325,9 +325,12 @@ static int writing_failed(breach_checkpoint *cp, int rc)
 /* ------------------------------------------------------------------------ */
 /* Fields */
 
+/* What rollback restores a restart needs too: STATE fields and the fields
+ * plugins write (see fields.h). */
 static bool saved(breach_field *f)
 {
-  return breach_field_access(f) & BREACH_FIELD_STATE;
+  return (breach_field_access(f) & BREACH_FIELD_STATE) ||
+         breach_field_restored(f);
 }
 
 static int write_field(breach_checkpoint *cp, hid_t group, breach_field *f)

@@ -3,6 +3,7 @@
 #include "fields.h"
 
 #include "ctx.h"
+#include "scene.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -29,7 +30,9 @@
 
 struct declaration {
   char *who;
+  char *where;             /* scene location of the declarer's entry, or "" */
   int ncomp;               /* as declared: -1 for the mesh dimension */
+  unsigned access;         /* this declarer's access bits */
 };
 
 struct breach_field {
@@ -44,13 +47,31 @@ struct breach_field {
   int ncomp;               /* resolved at allocate */
   bool vector;             /* declared with ncomp -1 */
   int history;
-  unsigned access;
+  unsigned access;          /* every declarer's bits combined */
+  bool restore;            /* rollback restores it (see fields.h) */
   double *data;            /* (history + 1) slots of capacity * ncomp */
   double *backup;          /* see fields.h; NULL when nothing to undo */
 };
 
+/* The registry itself, or one plugin instance's view of it: a view maps
+ * the names its plugin uses through the scene's bindings and records the
+ * instance as the declarer. */
+struct binding {
+  char *from;              /* the plugin's name */
+  char *to;                /* the scene's name */
+  char *where;             /* location of the binding in the scene */
+  bool used;
+};
+
 struct breach_fields {
   breach_ctx *ctx;
+  breach_fields *root;     /* views: the registry; the registry: NULL */
+  char *who;               /* views: the instance */
+  char *where;             /* views: the instance's scene entry */
+  struct binding *bind;
+  size_t n_bind;
+  breach_fields **views;   /* the registry: the views it owns */
+  size_t n_views;
   breach_field **list;
   size_t n;
   bool allocated;
@@ -109,17 +130,36 @@ static void field_free(breach_field *f)
   free(f->unit);
   free(f->doc);
   free(f->declarers);
-  for (size_t i = 0; i < f->n_decl; i++) free(f->decl[i].who);
+  for (size_t i = 0; i < f->n_decl; i++) {
+    free(f->decl[i].who);
+    free(f->decl[i].where);
+  }
   free(f->decl);
   free(f->data);
   free(f->backup);
   free(f);
 }
 
+static void view_free(breach_fields *v)
+{
+  if (!v) return;
+  for (size_t i = 0; i < v->n_bind; i++) {
+    free(v->bind[i].from);
+    free(v->bind[i].to);
+    free(v->bind[i].where);
+  }
+  free(v->bind);
+  free(v->who);
+  free(v->where);
+  free(v);
+}
+
 void breach_fields_destroy(breach_fields **fields)
 {
   breach_fields *fs = *fields;
   if (!fs) return;
+  for (size_t i = 0; i < fs->n_views; i++) view_free(fs->views[i]);
+  free(fs->views);
   for (size_t i = 0; i < fs->n; i++) field_free(fs->list[i]);
   free(fs->list);
   free(fs);
@@ -143,11 +183,15 @@ static int check_name(breach_ctx *ctx, const char *name, const char *who)
 }
 
 static int add_declaration(breach_ctx *ctx, breach_field *f, const char *who,
-                           int ncomp)
+                           const char *where, int ncomp, unsigned access)
 {
   for (size_t i = 0; i < f->n_decl; i++)
     if (strcmp(f->decl[i].who, who) == 0) {
       if (f->decl[i].ncomp < 0) f->decl[i].ncomp = ncomp;
+      /* a required read by one declaration wins over an optional one */
+      unsigned optional = f->decl[i].access & access & BREACH_FIELD_OPTIONAL;
+      f->decl[i].access = ((f->decl[i].access | access) &
+                           ~(unsigned)BREACH_FIELD_OPTIONAL) | optional;
       return BREACH_OK;
     }
   struct declaration *d =
@@ -155,8 +199,14 @@ static int add_declaration(breach_ctx *ctx, breach_field *f, const char *who,
   if (!d) return BREACH_ERR_NOMEM;
   f->decl = d;
   d[f->n_decl].who = breach_strdup(ctx, who);
-  if (!d[f->n_decl].who) return BREACH_ERR_NOMEM;
+  d[f->n_decl].where = breach_strdup(ctx, where ? where : "");
+  if (!d[f->n_decl].who || !d[f->n_decl].where) {
+    free(d[f->n_decl].who);
+    free(d[f->n_decl].where);
+    return BREACH_ERR_NOMEM;
+  }
   d[f->n_decl].ncomp = ncomp;
+  d[f->n_decl].access = access;
   f->n_decl++;
 
   size_t old = f->declarers ? strlen(f->declarers) : 0;
@@ -170,14 +220,43 @@ static int add_declaration(breach_ctx *ctx, breach_field *f, const char *who,
   return BREACH_OK;
 }
 
+/* "scene.yaml:12:5: " for a declaration made from a scene entry, or "". */
+static const char *where_prefix(char *buf, size_t size, const char *where)
+{
+  if (where && *where)
+    snprintf(buf, size, "%s: ", where);
+  else
+    buf[0] = '\0';
+  return buf;
+}
+
+/* The declaration that writes f, or NULL. */
+static const struct declaration *writer_of(const breach_field *f)
+{
+  for (size_t i = 0; i < f->n_decl; i++)
+    if (f->decl[i].access & BREACH_FIELD_WRITE) return &f->decl[i];
+  return NULL;
+}
+
 static int merge(breach_fields *fs, breach_field *f,
-                 const struct breach_field_spec *spec, const char *who)
+                 const struct breach_field_spec *spec, const char *who,
+                 const char *where)
 {
   breach_ctx *ctx = fs->ctx;
-  const char *first = f->decl[0].who;
+  const struct declaration *first = &f->decl[0];
+  char at[512];
+  where_prefix(at, sizeof at, where);
+  const struct declaration *w = writer_of(f);
+  if (w && (spec->access & BREACH_FIELD_WRITE) && strcmp(w->who, who) != 0)
+    return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "%sfield '%s' has two "
+                        "writers: %s and %s%s%s; a field has one writer (bind "
+                        "one of them to another name with fields: {%s: "
+                        "NEW_NAME})", at, f->name, who, w->who,
+                        *w->where ? " at " : "", w->where, f->name);
   BREACH_CHECK(spec->loc == f->loc, ctx, BREACH_ERR_PLUGIN,
-               "field '%s': %s declares it %s, %s %s", f->name, first,
-               loc_phrase(f->loc), who, loc_phrase(spec->loc));
+               "%sfield '%s': %s declares it %s, %s%s%s %s", at, f->name, who,
+               loc_phrase(spec->loc), first->who,
+               *first->where ? " at " : "", first->where, loc_phrase(f->loc));
   if (spec->ncomp >= 0) {
     for (size_t i = 0; i < f->n_decl; i++) {
       int other = f->decl[i].ncomp;
@@ -186,8 +265,10 @@ static int merge(breach_fields *fs, breach_field *f,
         ncomp_phrase(a, sizeof a, other);
         ncomp_phrase(b, sizeof b, spec->ncomp);
         return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN,
-                            "field '%s': %s declares %s, %s declares %s",
-                            f->name, f->decl[i].who, a, who, b);
+                            "%sfield '%s': %s declares %s, %s%s%s declares %s",
+                            at, f->name, who, b, f->decl[i].who,
+                            *f->decl[i].where ? " at " : "", f->decl[i].where,
+                            a);
       }
     }
   }
@@ -198,8 +279,9 @@ static int merge(breach_fields *fs, breach_field *f,
       if (!f->unit) return BREACH_ERR_NOMEM;
     } else {
       BREACH_CHECK(strcmp(f->unit, spec->unit) == 0, ctx, BREACH_ERR_PLUGIN,
-                   "field '%s': %s declares unit '%s', %s declares '%s'",
-                   f->name, first, f->unit, who, spec->unit);
+                   "%sfield '%s': %s declares unit '%s', %s%s%s declares '%s'",
+                   at, f->name, who, spec->unit, first->who,
+                   *first->where ? " at " : "", first->where, f->unit);
     }
   }
   if ((!f->doc || !*f->doc) && spec->doc && *spec->doc) {
@@ -210,7 +292,19 @@ static int merge(breach_fields *fs, breach_field *f,
   if (spec->history > f->history) f->history = spec->history;
   f->access |= spec->access;
   if (spec->ncomp < 0) f->vector = true;
-  return add_declaration(ctx, f, who, spec->ncomp);
+  return add_declaration(ctx, f, who, where, spec->ncomp, spec->access);
+}
+
+/* The name a view's plugin means by `name`: its binding, or itself. */
+static const char *bound_name(breach_fields *view, const char *name,
+                              bool mark)
+{
+  for (size_t i = 0; view && i < view->n_bind; i++)
+    if (strcmp(view->bind[i].from, name) == 0) {
+      if (mark) view->bind[i].used = true;
+      return view->bind[i].to;
+    }
+  return name;
 }
 
 int breach_fields_declare_sized(breach_fields *fs,
@@ -222,12 +316,21 @@ int breach_fields_declare_sized(breach_fields *fs,
    * the members it does not know are zero */
   struct breach_field_spec full = {0};
   memcpy(&full, spec_given, spec_size < sizeof full ? spec_size : sizeof full);
+  const char *where = NULL;
+  if (fs->root) {
+    /* a plugin's view: the scene's name for the field, the instance as the
+     * declarer */
+    full.name = spec_given->name ? bound_name(fs, spec_given->name, true) : NULL;
+    who_in = fs->who;
+    where = fs->where;
+    fs = fs->root;
+  }
   const struct breach_field_spec *spec = &full;
   const char *who = who_or_kernel(who_in);
   BREACH_CALL(check_name(ctx, spec->name, who));
   BREACH_CHECK(!fs->allocated, ctx, BREACH_ERR_PLUGIN,
                "%s declares field '%s' after the fields were allocated "
-               "(declare fields in create)", who, spec->name);
+               "(declare fields in init)", who, spec->name);
   BREACH_CHECK(spec->loc == BREACH_LOC_NODE || spec->loc == BREACH_LOC_ELEM ||
                spec->loc == BREACH_LOC_PARTICLE, ctx, BREACH_ERR_PLUGIN,
                "%s declares field '%s' with unknown location %d", who,
@@ -245,7 +348,7 @@ int breach_fields_declare_sized(breach_fields *fs,
                BREACH_FIELD_MAX_HISTORY);
 
   breach_field *f = breach_fields_find(fs, spec->name);
-  if (f) return merge(fs, f, spec, who);
+  if (f) return merge(fs, f, spec, who, where);
 
   breach_field **list = breach_realloc(ctx, fs->list, fs->n + 1, sizeof *list);
   if (!list) return BREACH_ERR_NOMEM;
@@ -262,7 +365,7 @@ int breach_fields_declare_sized(breach_fields *fs,
   f->unit = breach_strdup(ctx, spec->unit);
   f->doc = breach_strdup(ctx, spec->doc);
   if (!f->name || !f->unit || !f->doc ||
-      add_declaration(ctx, f, who, spec->ncomp) != 0) {
+      add_declaration(ctx, f, who, where, spec->ncomp, spec->access) != 0) {
     field_free(f);
     return BREACH_ERR_NOMEM;
   }
@@ -273,6 +376,10 @@ int breach_fields_declare_sized(breach_fields *fs,
 breach_field *breach_fields_find(breach_fields *fs, const char *name)
 {
   if (!fs || !name) return NULL;
+  if (fs->root) {
+    name = bound_name(fs, name, false);
+    fs = fs->root;
+  }
   for (size_t i = 0; i < fs->n; i++)
     if (strcmp(fs->list[i]->name, name) == 0) return fs->list[i];
   return NULL;
@@ -295,11 +402,25 @@ static size_t slot_stride(const breach_field *f)
   return (size_t)field_capacity(f) * (size_t)f->ncomp;
 }
 
+/* Whether rollback restores a field: a STATE field, and every field a
+ * plugin writes, except one its writer recomputes (RECOMPUTED) that no
+ * other plugin reads (a pure output: a reader could otherwise see a
+ * rejected attempt's values before the writer runs again). */
+static bool restores(const breach_field *f)
+{
+  if (f->access & BREACH_FIELD_STATE) return true;
+  const struct declaration *w = writer_of(f);
+  if (!w) return false;
+  if (!(w->access & BREACH_FIELD_RECOMPUTED)) return true;
+  for (size_t i = 0; i < f->n_decl; i++)
+    if (&f->decl[i] != w && (f->decl[i].access & BREACH_FIELD_READ)) return true;
+  return false;
+}
+
 /* Particle fields whose values rollback restores. */
 static bool particle_backed(const breach_field *f)
 {
-  return f->loc == BREACH_LOC_PARTICLE &&
-         (f->history > 0 || (f->access & BREACH_FIELD_STATE));
+  return f->loc == BREACH_LOC_PARTICLE && (f->history > 0 || f->restore);
 }
 
 /* Values the backup buffer holds. */
@@ -307,7 +428,7 @@ static size_t backup_size(const breach_field *f)
 {
   if (f->loc == BREACH_LOC_PARTICLE)
     return particle_backed(f) ? (size_t)(f->history + 1) * slot_stride(f) : 0;
-  if (f->history > 0 || (f->access & BREACH_FIELD_STATE)) return slot_stride(f);
+  if (f->history > 0 || f->restore) return slot_stride(f);
   return 0;
 }
 
@@ -346,6 +467,7 @@ int breach_fields_allocate(breach_fields *fs, breach_idx n_nodes,
   fs->n_elems = n_elems;
   fs->n_particles = 0;
   fs->cap_particles = PARTICLE_INITIAL_CAPACITY;
+  for (size_t i = 0; i < fs->n; i++) fs->list[i]->restore = restores(fs->list[i]);
   for (size_t i = 0; i < fs->n; i++) {
     breach_field *f = fs->list[i];
     f->data = breach_calloc(ctx, (size_t)(f->history + 1) * slot_stride(f),
@@ -402,6 +524,7 @@ const char *breach_field_declarers(const breach_field *f)
 
 breach_idx breach_fields_particle_count(const breach_fields *fs)
 {
+  if (fs->root) fs = fs->root;
   return fs->n_particles;
 }
 
@@ -457,6 +580,7 @@ static int grow_particles(breach_fields *fs, breach_idx new_cap)
 
 int breach_fields_resize_particles(breach_fields *fs, breach_idx n)
 {
+  if (fs->root) fs = fs->root;
   breach_ctx *ctx = fs->ctx;
   BREACH_CHECK(fs->allocated, ctx, BREACH_ERR_INTERNAL,
                "particles resized before the fields were allocated");
@@ -507,7 +631,7 @@ int breach_fields_begin_step(breach_fields *fs)
       for (int k = f->history; k >= 1; k--)
         memcpy(f->data + (size_t)k * stride, f->data + (size_t)(k - 1) * stride,
                stride * sizeof(double));
-    } else if (f->access & BREACH_FIELD_STATE) {
+    } else if (f->restore) {
       memcpy(f->backup, f->data, stride * sizeof(double));
     }
   }
@@ -537,7 +661,7 @@ int breach_fields_rollback(breach_fields *fs)
                stride * sizeof(double));
       memcpy(f->data + (size_t)f->history * stride, f->backup,
              stride * sizeof(double));
-    } else if (f->access & BREACH_FIELD_STATE) {
+    } else if (f->restore) {
       memcpy(f->data, f->backup, stride * sizeof(double));
     }
   }
@@ -647,4 +771,129 @@ int breach_field_check_finite(breach_ctx *ctx, const struct breach_mesh *mesh,
                       who_or_kernel(who), field->name, comp,
                       isnan(v) ? "NaN" : v > 0 ? "+inf" : "-inf",
                       loc_entity(field->loc), (long)e, where, t);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Views and the coupling contract */
+
+int breach_fields_view_create(breach_fields *fs, const char *who,
+                              const char *where, const breach_snode *bindings,
+                              breach_fields **out)
+{
+  breach_ctx *ctx = fs->ctx;
+  *out = NULL;
+  if (bindings)
+    BREACH_CHECK(breach_snode_kind(bindings) == BREACH_SNODE_MAP, ctx,
+                 BREACH_ERR_INPUT, "%s: %s: 'fields' maps the plugin's field "
+                 "names to the scene's ({seepage_drag: drag})",
+                 breach_snode_where(bindings), who);
+  breach_fields **views =
+      breach_realloc(ctx, fs->views, fs->n_views + 1, sizeof *views);
+  if (!views) return BREACH_ERR_NOMEM;
+  fs->views = views;
+  breach_fields *v = breach_calloc(ctx, 1, sizeof *v);
+  if (!v) return BREACH_ERR_NOMEM;
+  views[fs->n_views++] = v;
+  v->ctx = ctx;
+  v->root = fs;
+  v->who = breach_strdup(ctx, who);
+  v->where = breach_strdup(ctx, where ? where : "");
+  if (!v->who || !v->where) return BREACH_ERR_NOMEM;
+  size_t n = bindings ? breach_snode_size(bindings) : 0;
+  if (n) {
+    v->bind = breach_calloc(ctx, n, sizeof *v->bind);
+    if (!v->bind) return BREACH_ERR_NOMEM;
+  }
+  for (size_t i = 0; i < n; i++) {
+    const breach_snode *to = breach_snode_at(bindings, i);
+    const char *from = breach_snode_key(bindings, i);
+    BREACH_CHECK(breach_snode_text(to), ctx, BREACH_ERR_INPUT, "%s: %s: "
+                 "fields.%s is the scene's name for the field, a word",
+                 breach_snode_where(to), who, from);
+    breach_snode_get(bindings, from); /* mark used */
+    for (size_t k = 0; k < v->n_bind; k++)
+      BREACH_CHECK(strcmp(v->bind[k].to, breach_snode_text(to)) != 0, ctx,
+                   BREACH_ERR_INPUT, "%s: %s: fields.%s and fields.%s both "
+                   "bind to '%s'", breach_snode_where(to), who, v->bind[k].from,
+                   from, breach_snode_text(to));
+    struct binding *b = &v->bind[v->n_bind++];
+    b->from = breach_strdup(ctx, from);
+    b->to = breach_strdup(ctx, breach_snode_text(to));
+    b->where = breach_strdup(ctx, breach_snode_where(breach_snode_key_node(bindings, i)));
+    if (!b->from || !b->to || !b->where) return BREACH_ERR_NOMEM;
+    BREACH_CALL(check_name(ctx, b->to, who));
+  }
+  *out = v;
+  return BREACH_OK;
+}
+
+/* Names a view's plugin declared, for suggestions. */
+static size_t declared_names(breach_fields *root, const char *who,
+                             const char **names, size_t max)
+{
+  size_t n = 0;
+  for (size_t i = 0; i < root->n && n < max; i++)
+    for (size_t k = 0; k < root->list[i]->n_decl; k++)
+      if (strcmp(root->list[i]->decl[k].who, who) == 0 && n < max)
+        names[n++] = root->list[i]->name;
+  return n;
+}
+
+int breach_fields_check_contract(breach_fields *fs)
+{
+  breach_ctx *ctx = fs->ctx;
+  for (size_t i = 0; i < fs->n_views; i++) {
+    breach_fields *v = fs->views[i];
+    for (size_t k = 0; k < v->n_bind; k++) {
+      if (v->bind[k].used) continue;
+      const char *names[64];
+      size_t n = declared_names(fs, v->who, names, 64);
+      const char *hint = breach_suggest(v->bind[k].from, names, n);
+      return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: %s: fields.%s binds a "
+                          "field the plugin does not declare%s%s%s",
+                          v->bind[k].where, v->who, v->bind[k].from,
+                          hint ? " (did you mean '" : "", hint ? hint : "",
+                          hint ? "'?)" : "");
+    }
+  }
+  for (size_t i = 0; i < fs->n; i++) {
+    const breach_field *f = fs->list[i];
+    if (writer_of(f)) continue;
+    for (size_t k = 0; k < f->n_decl; k++) {
+      const struct declaration *d = &f->decl[k];
+      if ((d->access & BREACH_FIELD_READ) && !(d->access & BREACH_FIELD_OPTIONAL))
+        return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "%s%sfield '%s', which %s "
+                            "reads, has no writer: add the module or transfer "
+                            "that computes it, or bind %s's name to a field "
+                            "one writes (fields: {%s: NAME})", d->where,
+                            *d->where ? ": " : "", f->name, d->who, d->who,
+                            f->name);
+    }
+  }
+  return BREACH_OK;
+}
+
+bool breach_field_has_writer(const breach_field *f)
+{
+  return f && writer_of(f) != NULL;
+}
+
+const char *breach_field_writer(const breach_field *f)
+{
+  const struct declaration *w = f ? writer_of(f) : NULL;
+  return w ? w->who : NULL;
+}
+
+bool breach_field_restored(const breach_field *f) { return f->restore; }
+
+void breach_field_declaration(const breach_field *f, size_t i, const char **who,
+                              unsigned *access)
+{
+  *who = i < f->n_decl ? f->decl[i].who : NULL;
+  *access = i < f->n_decl ? f->decl[i].access : 0;
+}
+
+size_t breach_field_declaration_count(const breach_field *f)
+{
+  return f->n_decl;
 }

@@ -12,16 +12,18 @@
  * History and rollback, exactly:
  * - begin_step, for every field with history h >= 1: saves slot h into a
  *   backup buffer, then shifts slot k <- slot k-1 for k = h..1; slot 0 keeps
- *   its value (the module overwrites it during the step).  For STATE fields
- *   with history 0 it saves a copy of slot 0.  Particle fields with STATE or
+ *   its value (the module overwrites it during the step).  For restored
+ *   fields with history 0 it saves a copy of slot 0.  A field is restored
+ *   when it is STATE, or some plugin writes it, unless its writer declares
+ *   it RECOMPUTED and no other plugin reads it.  Particle fields with STATE or
  *   history save the particle count and every slot, packed.
  * - rollback undoes the last begin_step: for fields with history >= 1 every
  *   slot is shifted back (slot k-1 <- slot k) and slot h restored from the
  *   backup, so slot 0 gets the value it had at begin_step whether or not the
- *   field is STATE; STATE fields with history 0 get slot 0 back from the
- *   copy; particle fields get the count and every slot back.  Fields without
- *   STATE and without history are left as they are (they are derived and
- *   recomputed).  A second rollback without a begin_step in between is an
+ *   field is restored; restored fields with history 0 get slot 0 back from
+ *   the copy; particle fields get the count and every slot back.  Other
+ *   fields without history are left as they are (pure outputs, recomputed
+ *   at the writer's next advance).  A second rollback without a begin_step in between is an
  *   error.
  * - During a step a module writes slot 0 only; slots >= 1 are the previous
  *   steps and read-only (rollback rebuilds slot k-1 from slot k).
@@ -64,6 +66,29 @@ const char *breach_field_doc(const breach_field *field);
 bool breach_field_is_vector(const breach_field *field);
 /* Names of the modules that declared the field, ", " separated. */
 const char *breach_field_declarers(const breach_field *field);
+
+/* A view of the registry for one plugin instance `who`, declared from the
+ * scene entry at `where`: the names the plugin declares and finds pass
+ * through `bindings` (a map plugin name -> scene name, may be NULL), and
+ * its declarations are recorded as the instance's.  Owned by the
+ * registry. */
+int breach_fields_view_create(breach_fields *fields, const char *who,
+                              const char *where, const breach_snode *bindings,
+                              breach_fields **view);
+/* After every plugin's init: a binding of a name its plugin never
+ * declared, and a required read that no plugin writes, are errors naming
+ * the plugins, the field and the scene locations.  (Two writers, and
+ * writer and reader disagreeing on location or components, are refused
+ * when declared.) */
+int breach_fields_check_contract(breach_fields *fields);
+/* Whether some plugin writes the field, and which (NULL: none). */
+const char *breach_field_writer(const breach_field *field);
+/* Whether rollback restores it (valid after allocation). */
+bool breach_field_restored(const breach_field *field);
+/* Declaration i of the field: the declarer and its access bits. */
+size_t breach_field_declaration_count(const breach_field *field);
+void breach_field_declaration(const breach_field *field, size_t i,
+                              const char **who, unsigned *access);
 
 /* Start of a step: shift every history and keep what rollback needs (see
  * above).  No allocation. */

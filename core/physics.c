@@ -9,9 +9,10 @@
 #include "ctx.h"
 #include "scene.h"
 
-/* [m/s^2] standard gravity (CGPM 1901), the default pointing down the
- * last axis. */
-#define STANDARD_GRAVITY 9.80665
+/* [m/s^2] gravity of the laboratory cases the method was validated on
+ * (the thesis and its reference solver use 9.81), pointing down the last
+ * axis. */
+#define DEFAULT_GRAVITY 9.81
 /* [kg/m^3] and [Pa s]: fresh water at 20 degC, the laboratory flumes the
  * validation cases come from. */
 #define WATER_DENSITY_DEFAULT "1000"
@@ -22,8 +23,8 @@
 
 static const struct breach_param physics_schema[] = {
   {"gravity", BREACH_PARAM_VECTOR, "m/s^2", "[]", 0, 0, 0, NULL, 0,
-   "gravity vector, one component per mesh axis ([]: 9.80665 m/s^2 down "
-   "the last axis)"},
+   "gravity vector, one component per mesh axis ([]: 9.81 m/s^2 down the "
+   "last axis)"},
   {"water_density", BREACH_PARAM_DOUBLE, "kg/m^3", WATER_DENSITY_DEFAULT, 0,
    INFINITY, BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
    "density of the water, for every plugin that needs it"},
@@ -40,7 +41,7 @@ void breach_physics_defaults(int dim, struct breach_physics *out)
   memset(out, 0, sizeof *out);
   out->size = sizeof *out;
   out->dim = dim;
-  if (dim >= 1 && dim <= 3) out->gravity[dim - 1] = -STANDARD_GRAVITY;
+  if (dim >= 1 && dim <= 3) out->gravity[dim - 1] = -DEFAULT_GRAVITY;
   out->water_density = strtod(WATER_DENSITY_DEFAULT, NULL);
   out->water_viscosity = strtod(WATER_VISCOSITY_DEFAULT, NULL);
 }

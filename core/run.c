@@ -71,9 +71,9 @@ static const struct breach_param checkpoint_schema[] = {
 };
 
 static const char *const module_keys[] = {"name", "plugin", "subcycle",
-                                          "params", NULL};
+                                          "params", "fields", NULL};
 static const char *const transfer_keys[] = {"name", "plugin", "after",
-                                            "params", NULL};
+                                            "params", "fields", NULL};
 static const char *const plugins_keys[] = {"path", NULL};
 
 /* 64-bit FNV-1a of the scene text: a restart warns when the scene changed. */
@@ -221,20 +221,28 @@ static int read_checkpoint(breach_run *run, const breach_snode *node)
   return run->ckpt_path ? BREACH_OK : BREACH_ERR_NOMEM;
 }
 
-static void fill_env(breach_run *run, struct breach_env *env, const char *name,
-                     const breach_params *params, const breach_snode *node)
+/* The environment of a module or transfer, with its view of the fields
+ * (names bound through the entry's `fields:` map). */
+static int fill_env(breach_run *run, struct breach_env *env, const char *name,
+                    const breach_params *params, const breach_snode *node)
 {
+  breach_fields *view = NULL;
+  BREACH_CALL(breach_fields_view_create(run->fields, name,
+                                        breach_snode_where(node),
+                                        breach_snode_get(node, "fields"),
+                                        &view));
   env->version = BREACH_ENV_VERSION;
   env->size = sizeof *env;
   env->ctx = run->ctx;
   env->physics = &run->physics.values;
   env->name = name;
   env->mesh = run->mesh;
-  env->fields = run->fields;
+  env->fields = view;
   env->params = params;
   env->node = node;
   env->output = NULL;       /* set once the output exists */
   env->output_dir = run->output_dir;
+  return BREACH_OK;
 }
 
 /* Name, plugin and parameters of a module or transfer entry. */
@@ -320,7 +328,7 @@ static int create_modules(breach_run *run, const breach_snode *node)
     char timer[96];
     snprintf(timer, sizeof timer, "module/%s", mod->name);
     mod->timer = breach_timer_get(ctx, timer);
-    fill_env(run, &mod->env, mod->name, inst->params, entry);
+    BREACH_CALL(fill_env(run, &mod->env, mod->name, inst->params, entry));
     BREACH_CALL(breach_instance_init(inst, &mod->env));
   }
   return BREACH_OK;
@@ -371,7 +379,7 @@ static int create_transfers(breach_run *run, const breach_snode *node)
     char timer[96];
     snprintf(timer, sizeof timer, "transfer/%s", tr->name);
     tr->timer = breach_timer_get(ctx, timer);
-    fill_env(run, &tr->env, tr->name, inst->params, entry);
+    BREACH_CALL(fill_env(run, &tr->env, tr->name, inst->params, entry));
     BREACH_CALL(breach_instance_init(inst, &tr->env));
   }
   return BREACH_OK;
@@ -497,6 +505,7 @@ static int open_run(breach_run *run, const char *scene_path,
   BREACH_CALL(breach_fields_create(ctx, &run->fields));
   BREACH_CALL(create_modules(run, breach_snode_get(root, "modules")));
   BREACH_CALL(create_transfers(run, breach_snode_get(root, "transfers")));
+  BREACH_CALL(breach_fields_check_contract(run->fields));
   BREACH_CALL(breach_fields_allocate(run->fields, run->mesh->n_nodes,
                                      run->mesh->n_elems, run->mesh->dim));
 

@@ -36,13 +36,17 @@ time:
   end: 2 s               # steady after about 1 s
   dt_max: 0.005 s
 
+# What every module agrees on: the water, and no gravity, so the pressure
+# along the column is the drag's alone.
+physics:
+  water_density: 1000 kg/m^3
+  water_viscosity: 1e-3 Pa s
+  gravity: [0, 0]
+
 modules:
   - name: water
     plugin: fluid-levelset
     params:
-      density: 1000 kg/m^3
-      viscosity: 1e-3 Pa s
-      gravity: 0         # the pressure is the drag's alone
       resistance: ergun  # or {law: NAME, its parameters...}
       materials:
         - {region: rock, porosity: 0.4, diameter: 35 mm}

@@ -171,6 +171,10 @@ BREACH_EXPORT int breach_field_ncomp(const breach_field *field);
 BREACH_EXPORT breach_idx breach_field_count(const breach_field *field);
 BREACH_EXPORT enum breach_loc breach_field_loc(const breach_field *field);
 BREACH_EXPORT const char *breach_field_name(const breach_field *field);
+/* Whether some plugin of the run writes the field: an OPTIONAL read with
+ * no writer holds zeros, and a plugin may skip the work it feeds.  Valid
+ * after every plugin's init.  Since ABI 2.0. */
+BREACH_EXPORT bool breach_field_has_writer(const breach_field *field);
 /* Change the number of particles (all particle fields; values of the first
  * min(old, new) particles are kept).  Capacity grows geometrically. */
 BREACH_EXPORT int breach_fields_resize_particles(breach_fields *fields,

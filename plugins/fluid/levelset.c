@@ -17,11 +17,16 @@ static const struct breach_param fluid_params[] = {
   {"resistance", BREACH_PARAM_PLUGIN, NULL, "ergun", 0, 0, 0, "resistance", 0,
    "porous drag law, evaluated once per step over the porous nodes only"},
   {"density", BREACH_PARAM_DOUBLE, "kg/m^3", "1000", 0, INFINITY,
-   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "water density"},
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "water density; the scene's physics.water_density, which it may only "
+   "repeat"},
   {"viscosity", BREACH_PARAM_DOUBLE, "Pa s", "1e-3", 0, INFINITY,
-   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0, "dynamic viscosity of water"},
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "dynamic viscosity of water; the scene's physics.water_viscosity, which "
+   "it may only repeat"},
   {"gravity", BREACH_PARAM_DOUBLE, "m/s^2", "9.81", 0, 0, 0, NULL, 0,
-   "gravitational acceleration, pointing along -y (2D) or -z (3D)"},
+   "magnitude of gravity along -y (2D) or -z (3D); the scene's "
+   "physics.gravity, which it may only repeat"},
   {"porosity_from", BREACH_PARAM_CHOICE, NULL, "materials", 0, 0, 0,
    "materials|fields", 0,
    "materials: this module sets porosity and diameter from `materials` "
@@ -100,10 +105,10 @@ static int fluid_init(void *state, const struct breach_env *env)
   f->name = env->name;
   f->dim = env->mesh->dim;
   f->n = env->mesh->n_nodes;
-  f->rho = breach_param_double(env->params, "density");
-  f->mu = breach_param_double(env->params, "viscosity");
+  BREACH_CALL(breach_physics_double(env, "water_density", "density", &f->rho));
+  BREACH_CALL(breach_physics_double(env, "water_viscosity", "viscosity", &f->mu));
   f->nu = f->mu / f->rho;
-  f->g[f->dim - 1] = -breach_param_double(env->params, "gravity");
+  BREACH_CALL(breach_physics_gravity(env, "gravity", f->g));
   f->cfl = breach_param_double(env->params, "cfl");
   f->cfl_reject = breach_param_double(env->params, "cfl_reject");
   f->stab_conv = breach_param_double(env->params, "stab_dt_convection");
@@ -134,7 +139,9 @@ static int fluid_init(void *state, const struct breach_env *env)
                       "signed distance to the free surface, < 0 in water"));
   BREACH_CALL(declare(f, "porosity", 1, mat, "1", "porosity (1: clear)"));
   BREACH_CALL(declare(f, "diameter", 1, mat, "m", "grain diameter D50"));
-  return declare(f, "rock_velocity", -1, BREACH_FIELD_READ, "m/s",
+  /* at rest unless a module (the rockfill) writes it */
+  return declare(f, "rock_velocity", -1,
+                 BREACH_FIELD_READ | BREACH_FIELD_OPTIONAL, "m/s",
                  "velocity of the porous skeleton u_s");
 }
 

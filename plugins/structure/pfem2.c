@@ -29,8 +29,9 @@ static const struct breach_param pfem2_params[] = {
   {"air_viscosity", BREACH_PARAM_DOUBLE, "Pa s", "1e-4", 0, INFINITY,
    BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
    "viscosity of the air phase (table 4.2)"},
-  {"gravity", BREACH_PARAM_VECTOR, "m/s^2", "[0, -9.81]", 0, 0, 0, NULL, 0,
-   "gravitational acceleration, dim components (3D scenes give 3)"},
+  {"gravity", BREACH_PARAM_VECTOR, "m/s^2", "[]", 0, 0, 0, NULL, 0,
+   "gravity vector, dim components; the scene's physics.gravity, which it "
+   "may only repeat"},
   {"rockfill", BREACH_PARAM_TREE, NULL, "{}", 0, 0, 0, NULL, 0,
    "where the rockfill is at the start: {regions: [names], boxes: [{min, "
    "max}], polygons: [[[x, y], ...]]}; everything else is air"},
@@ -196,6 +197,17 @@ static int declare(const struct breach_env *env, const char *name,
   return breach_fields_declare(env->fields, &spec, env->name);
 }
 
+/* An optional node input: zero, and skipped, when nothing writes it. */
+static int declare_input(const struct breach_env *env, const char *name,
+                         int ncomp, const char *unit, const char *doc)
+{
+  const struct breach_field_spec spec = {
+    .name = name, .loc = BREACH_LOC_NODE, .ncomp = ncomp,
+    .access = BREACH_FIELD_READ | BREACH_FIELD_OPTIONAL, .unit = unit,
+    .doc = doc};
+  return breach_fields_declare(env->fields, &spec, env->name);
+}
+
 static int pfem2_init(void *state, const struct breach_env *env)
 {
   struct pfem2 *s = state;
@@ -225,12 +237,7 @@ static int pfem2_init(void *state, const struct breach_env *env)
   s->volume_correction = breach_param_bool(p, "volume_correction");
   s->threshold = breach_param_double(p, "failure_threshold");
   size_t len = 0;
-  const double *g = breach_param_vector(p, "gravity", &len);
-  BREACH_CHECK((int)len == s->dim, s->ctx, BREACH_ERR_INPUT, "%s: %s: gravity "
-               "needs %d components for this %dD mesh, got %zu",
-               breach_snode_where(breach_param_node(p, "gravity")), env->name,
-               s->dim, s->dim, len);
-  memcpy(s->gravity, g, len * sizeof *g);
+  BREACH_CALL(breach_physics_gravity(env, "gravity", s->gravity));
   const double *toe = breach_param_vector(p, "toe", &len);
   BREACH_CHECK(len == 0 || (int)len == s->dim, s->ctx, BREACH_ERR_INPUT, "%s: "
                "%s: toe needs %d coordinates, got %zu",
@@ -258,9 +265,16 @@ static int pfem2_init(void *state, const struct breach_env *env)
                       "total pressure of the rockfill and air mixture"));
   BREACH_CALL(declare(env, "rock_phase", BREACH_LOC_NODE, 1, "1",
                       "pseudo level set: < 0 rockfill, > 0 air"));
-  return declare(env, "rock_momentum_residual", BREACH_LOC_NODE, -1, "Pa/m",
-                 "projected static momentum residual grad p - f (pressure "
-                 "stabilisation)");
+  BREACH_CALL(declare(env, "rock_momentum_residual", BREACH_LOC_NODE, -1,
+                      "Pa/m", "projected static momentum residual grad p - f "
+                      "(pressure stabilisation)"));
+  /* the water's action, when a module or transfer writes it */
+  BREACH_CALL(declare_input(env, "water_pressure", 1, "Pa",
+                            "water pressure p_w (effective pressure)"));
+  BREACH_CALL(declare_input(env, "water_pressure_gradient", -1, "Pa/m",
+                            "gradient of the water pressure (buoyancy)"));
+  return declare_input(env, "seepage_drag", -1, "N/m^3",
+                       "drag of the seepage on the grains, per volume");
 }
 
 /* [1] the default speed bound over the free-fall speed sqrt(2 |g| L)
@@ -349,6 +363,12 @@ static int check_runaway(struct pfem2 *s, double t, double dt)
                       worst, s->max_speed);
 }
 
+/* An optional input some plugin writes, or NULL. */
+static breach_field *written(breach_field *f)
+{
+  return breach_field_has_writer(f) ? f : NULL;
+}
+
 static int pfem2_start(void *state, double t0)
 {
   struct pfem2 *s = state;
@@ -365,9 +385,9 @@ static int pfem2_start(void *state, double t0)
   s->f_rock_pressure = breach_fields_find(f, "rock_pressure");
   s->f_rock_phase = breach_fields_find(f, "rock_phase");
   s->f_residual = breach_fields_find(f, "rock_momentum_residual");
-  s->f_water_pressure = breach_fields_find(f, "water_pressure");
-  s->f_pw_gradient = breach_fields_find(f, "water_pressure_gradient");
-  s->f_drag = breach_fields_find(f, "seepage_drag");
+  s->f_water_pressure = written(breach_fields_find(f, "water_pressure"));
+  s->f_pw_gradient = written(breach_fields_find(f, "water_pressure_gradient"));
+  s->f_drag = written(breach_fields_find(f, "seepage_drag"));
 
   BREACH_CALL(pfem2_particles_setup(s));
   BREACH_CALL(pfem2_particles_seed(s));

@@ -2,6 +2,7 @@
  * exact rollback, particles, SUNDIALS views, non-finite traps. */
 #include "ctx.h"
 #include "fields.h"
+#include "scene.h"
 #include "test.h"
 
 #include <nvector/nvector_serial.h>
@@ -43,16 +44,16 @@ static void test_declare(breach_ctx *ctx)
   T_OK(ctx, breach_fields_declare(fs, &por, "fluid"));
   por.ncomp = 2;
   T_ERR(ctx, breach_fields_declare(fs, &por, "pfem2"), BREACH_ERR_PLUGIN,
-        "field 'porosity': fluid declares 1 component, pfem2 declares 2 "
-        "components");
+        "field 'porosity': pfem2 declares 2 components, fluid declares 1 "
+        "component");
   por.ncomp = 1;
   por.loc = BREACH_LOC_ELEM;
   T_ERR(ctx, breach_fields_declare(fs, &por, "pfem2"), BREACH_ERR_PLUGIN,
-        "field 'porosity': fluid declares it on nodes, pfem2 on elements");
+        "field 'porosity': pfem2 declares it on elements, fluid on nodes");
   por.loc = BREACH_LOC_NODE;
   por.unit = "%";
   T_ERR(ctx, breach_fields_declare(fs, &por, "pfem2"), BREACH_ERR_PLUGIN,
-        "fluid declares unit '1', pfem2 declares '%'");
+        "pfem2 declares unit '%', fluid declares '1'");
 
   struct breach_field_spec bad = spec("bad name", BREACH_LOC_NODE, 1, 0, 0, "");
   T_ERR(ctx, breach_fields_declare(fs, &bad, "fluid"), BREACH_ERR_PLUGIN,
@@ -124,7 +125,8 @@ static void test_history(breach_ctx *ctx)
   T_OK(ctx, breach_fields_declare(fs, &s, "fluid"));
   s = spec("pressure", BREACH_LOC_NODE, 1, 0, BREACH_FIELD_STATE, "Pa");
   T_OK(ctx, breach_fields_declare(fs, &s, "fluid"));
-  s = spec("stress", BREACH_LOC_ELEM, 3, 0, BREACH_FIELD_WRITE, "Pa");
+  s = spec("stress", BREACH_LOC_ELEM, 3, 0,
+           BREACH_FIELD_WRITE | BREACH_FIELD_RECOMPUTED, "Pa");
   T_OK(ctx, breach_fields_declare(fs, &s, "pfem2"));
   s = spec("level", BREACH_LOC_NODE, 1, 1, BREACH_FIELD_WRITE, "m");
   T_OK(ctx, breach_fields_declare(fs, &s, "fluid"));
@@ -171,7 +173,7 @@ static void test_history(breach_ctx *ctx)
   T_CHECK(same_as(v, sv));
   T_CHECK(same_as(p, sp));
   T_CHECK(same_as(lv, sl));
-  /* not STATE, no history: derived, left alone */
+  /* recomputed by its writer and read by nobody else: left alone */
   T_CHECK(breach_field_data(st, 0)[0] == -3.0);
   T_ERR(ctx, breach_fields_rollback(fs), BREACH_ERR_INTERNAL,
         "rollback without a step to undo");
@@ -354,6 +356,104 @@ static void test_check_finite(breach_ctx *ctx)
   breach_fields_destroy(&fs);
 }
 
+/* The coupling contract: one writer, required reads written, optional
+ * reads, bindings through views, what rollback restores. */
+static void test_contract(breach_ctx *ctx)
+{
+  const unsigned W = BREACH_FIELD_WRITE, R = BREACH_FIELD_READ;
+  breach_fields *fs = NULL;
+  T_OK(ctx, breach_fields_create(ctx, &fs));
+  breach_fields *water = NULL, *rock = NULL, *drag = NULL;
+  T_OK(ctx, breach_fields_view_create(fs, "water", "s.yaml:3:5", NULL, &water));
+  T_OK(ctx, breach_fields_view_create(fs, "rock", "s.yaml:9:5", NULL, &rock));
+  struct breach_field_spec p = spec("water_pressure", BREACH_LOC_NODE, 1, 0, W, "Pa");
+  T_OK(ctx, breach_fields_declare(water, &p, "ignored"));
+  T_ERR(ctx, breach_fields_declare(rock, &p, "ignored"), BREACH_ERR_PLUGIN,
+        "s.yaml:9:5: field 'water_pressure' has two writers: rock and water "
+        "at s.yaml:3:5; a field has one writer");
+  p.access = R;
+  T_OK(ctx, breach_fields_declare(rock, &p, "ignored"));
+  p.ncomp = 3;
+  T_ERR(ctx, breach_fields_declare(rock, &p, "ignored"), BREACH_ERR_PLUGIN,
+        "s.yaml:9:5: field 'water_pressure': rock declares 3 components, water "
+        "at s.yaml:3:5 declares 1 component");
+  p.ncomp = 1;
+  p.loc = BREACH_LOC_ELEM;
+  T_ERR(ctx, breach_fields_declare(rock, &p, "ignored"), BREACH_ERR_PLUGIN,
+        "s.yaml:9:5: field 'water_pressure': rock declares it on elements, "
+        "water at s.yaml:3:5 on nodes");
+  /* an optional read nobody writes is allowed, and known to be unwritten */
+  struct breach_field_spec opt =
+      spec("seepage_drag", BREACH_LOC_NODE, -1, 0, R | BREACH_FIELD_OPTIONAL, "N/m^3");
+  T_OK(ctx, breach_fields_declare(rock, &opt, "ignored"));
+  T_OK(ctx, breach_fields_check_contract(fs));
+  T_CHECK(!breach_field_has_writer(breach_fields_find(rock, "seepage_drag")));
+  T_CHECK(breach_field_has_writer(breach_fields_find(rock, "water_pressure")));
+  /* a required read nobody writes is refused with its reader's location */
+  struct breach_field_spec req = spec("porosity", BREACH_LOC_NODE, 1, 0, R, "1");
+  T_OK(ctx, breach_fields_declare(water, &req, "ignored"));
+  T_ERR(ctx, breach_fields_check_contract(fs), BREACH_ERR_PLUGIN,
+        "s.yaml:3:5: field 'porosity', which water reads, has no writer");
+  breach_fields_destroy(&fs);
+
+  /* bindings: two instances of one plugin write their own fields */
+  breach_scene *scene = NULL;
+  const char *text = "a: {out: out_a}\nb: {out: out_b}\nc: {oot: x}\n";
+  T_OK(ctx, breach_scene_parse(ctx, "s.yaml", text, strlen(text), &scene));
+  const breach_snode *root = breach_scene_root(scene);
+  T_OK(ctx, breach_fields_create(ctx, &fs));
+  T_OK(ctx, breach_fields_view_create(fs, "one", "s.yaml:1:1",
+                                      breach_snode_get(root, "a"), &water));
+  T_OK(ctx, breach_fields_view_create(fs, "two", "s.yaml:2:1",
+                                      breach_snode_get(root, "b"), &rock));
+  struct breach_field_spec out = spec("out", BREACH_LOC_ELEM, 1, 0, W, "1");
+  T_OK(ctx, breach_fields_declare(water, &out, "ignored"));
+  T_OK(ctx, breach_fields_declare(rock, &out, "ignored"));
+  T_CHECK(breach_fields_find(fs, "out_a") && breach_fields_find(fs, "out_b"));
+  T_CHECK(breach_fields_find(water, "out") == breach_fields_find(fs, "out_a"));
+  T_CHECK(breach_fields_find(rock, "out") == breach_fields_find(fs, "out_b"));
+  T_OK(ctx, breach_fields_check_contract(fs));
+  /* a binding of a name the plugin never declares */
+  T_OK(ctx, breach_fields_view_create(fs, "three", "s.yaml:3:1",
+                                      breach_snode_get(root, "c"), &drag));
+  T_OK(ctx, breach_fields_declare(drag, &out, "ignored"));
+  T_ERR(ctx, breach_fields_check_contract(fs), BREACH_ERR_INPUT,
+        "s.yaml:3:5: three: fields.oot binds a field the plugin does not "
+        "declare (did you mean 'out'?)");
+  breach_fields_destroy(&fs);
+
+  /* rollback restores a field a plugin writes and another reads, also when
+   * its writer recomputes it; a recomputed field nobody reads is left */
+  T_OK(ctx, breach_fields_create(ctx, &fs));
+  T_OK(ctx, breach_fields_view_create(fs, "w", "", NULL, &water));
+  T_OK(ctx, breach_fields_view_create(fs, "r", "", NULL, &rock));
+  struct breach_field_spec shared =
+      spec("shared", BREACH_LOC_NODE, 1, 0, W | BREACH_FIELD_RECOMPUTED, "1");
+  struct breach_field_spec own =
+      spec("own", BREACH_LOC_NODE, 1, 0, W | BREACH_FIELD_RECOMPUTED, "1");
+  struct breach_field_spec plain = spec("plain", BREACH_LOC_NODE, 1, 0, W, "1");
+  T_OK(ctx, breach_fields_declare(water, &shared, "ignored"));
+  T_OK(ctx, breach_fields_declare(water, &own, "ignored"));
+  T_OK(ctx, breach_fields_declare(water, &plain, "ignored"));
+  shared.access = R;
+  T_OK(ctx, breach_fields_declare(rock, &shared, "ignored"));
+  T_OK(ctx, breach_fields_allocate(fs, 3, 1, 2));
+  breach_field *fsh = breach_fields_find(fs, "shared");
+  breach_field *fown = breach_fields_find(fs, "own");
+  breach_field *fpl = breach_fields_find(fs, "plain");
+  T_CHECK(breach_field_restored(fsh) && !breach_field_restored(fown) &&
+          breach_field_restored(fpl));
+  T_OK(ctx, breach_fields_begin_step(fs));
+  breach_field_data(fsh, 0)[1] = 5;
+  breach_field_data(fown, 0)[1] = 6;
+  breach_field_data(fpl, 0)[1] = 7;
+  T_OK(ctx, breach_fields_rollback(fs));
+  T_CHECK(breach_field_data(fsh, 0)[1] == 0 && breach_field_data(fpl, 0)[1] == 0);
+  T_CHECK(breach_field_data(fown, 0)[1] == 6);
+  breach_fields_destroy(&fs);
+  breach_scene_destroy(&scene);
+}
+
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
@@ -362,6 +462,7 @@ int main(void)
   test_particles(ctx);
   test_nvector(ctx);
   test_check_finite(ctx);
+  test_contract(ctx);
   breach_ctx_destroy(&ctx);
   return t_done("fields");
 }

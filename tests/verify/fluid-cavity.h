@@ -139,9 +139,10 @@ static inline void cavity_run(breach_ctx *ctx, int re, double h, double end,
     "    - name: horizontal\n"
     "      line: {from: [0.025, 0.5], to: [0.975, 0.5], n: %d}\n"
     "      fields: [water_velocity]\n"
-    "      every: %.17g\n",
+    "      every: %.17g\n"
+    "physics: {water_density: 1, water_viscosity: %.17g, gravity: [0, 0]}\n",
     h, end, 1.0 / re, end, CAVITY_PROBE_POINTS, CAVITY_DRIFT_SPAN,
-    CAVITY_PROBE_POINTS, CAVITY_DRIFT_SPAN);
+    CAVITY_PROBE_POINTS, CAVITY_DRIFT_SPAN, 1.0 / re);
   char name[64];
   snprintf(name, sizeof name, "cavity-re%d-h%g", re, h);
   breach_run *run = t_run_scene(ctx, name, text, &r->wall);

@@ -40,9 +40,10 @@ static void poiseuille(breach_ctx *ctx)
     "      boundaries:\n"
     "        - {name: inlet, type: pressure, value: %.17g}\n"
     "        - {name: outlet, type: pressure, value: 0}\n"
-    "        - {name: walls, type: noslip}\n",
+    "        - {name: walls, type: noslip}\n"
+    "physics: {water_density: 1, water_viscosity: %g, gravity: [0, 0]}\n",
     POIS_L, POIS_L, POIS_H, POIS_H, POIS_H, POIS_L, POIS_L, POIS_H, POIS_L,
-    POIS_H, POIS_L, POIS_H, POIS_MU, G * POIS_L);
+    POIS_H, POIS_L, POIS_H, POIS_MU, G * POIS_L, POIS_MU);
   breach_run *run = fluid_run(ctx, "poiseuille", text);
   if (!run) return;
   double err = 0;
@@ -99,8 +100,9 @@ static void packed_column(breach_ctx *ctx)
     "      boundaries:\n"
     "        - {name: inlet, type: velocity, value: [%g, 0]}\n"
     "        - {name: outlet, type: pressure, value: 0 Pa}\n"
-    "        - {name: walls, type: slip}\n",
-    COL_RHO, COL_MU, COL_N, COL_D, COL_U);
+    "        - {name: walls, type: slip}\n"
+    "physics: {water_density: %g, water_viscosity: %g, gravity: [0, 0]}\n",
+    COL_RHO, COL_MU, COL_N, COL_D, COL_U, COL_RHO, COL_MU);
   breach_run *run = fluid_run(ctx, "column", text);
   if (!run) return;
   const double n3 = COL_N * COL_N * COL_N, m = 1 - COL_N;

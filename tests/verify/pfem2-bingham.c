@@ -70,12 +70,13 @@ static const char scene_fmt[] =
   "    params:\n"
   "      rockfill: {regions: [channel]}\n"
   "      rockfill_density: 1\n"
-  "      gravity: [1, 0]\n"
+  "      gravity: [1, 0]    # repeats physics.gravity\n"
   "      constitutive: {law: bingham, viscosity: %g, yield_stress: %g, "
   "regularisation: %g}\n"
   "      boundaries:\n"
   "        - {name: walls, type: noslip}\n"
-  "        - {name: ends, type: outflow}\n";
+  "        - {name: ends, type: outflow}\n"
+  "physics: {gravity: [1, 0]}\n";
 
 /* x-velocity at point x by P1 interpolation; NAN outside the mesh. */
 static double sample(const struct breach_mesh *m, const double *u,

@@ -78,7 +78,7 @@ static void incline_scene(const struct incline_case *c, char *text, size_t n)
     "  - name: pfem2\n"
     "    plugin: pfem2\n"
     "    params:\n"
-    "      gravity: [%.9f, %.9f]\n"
+
     "      rockfill: {boxes: [{min: [0, 0], max: [%g, %g]}]}\n"
     "      constitutive: {law: visco-rigid, viscosity: %g, friction_deg: %g}\n"
     "      boundaries:\n"
@@ -86,10 +86,11 @@ static void incline_scene(const struct incline_case *c, char *text, size_t n)
     "        - {name: sides, type: slip}\n"
     "        - {name: top, type: slip}\n"
     "        - {point: [0, %g], type: pressure}\n"
-    "      tolerance: %g\n",
+    "      tolerance: %g\n"
+    "physics: {gravity: [%.9f, %.9f]}\n",
     c->h, L, L, y, y, y, L, y, L, H, H, L, H, L, L, H, H, L, H, c->t_end,
-    INCLINE_G * sin(b), -INCLINE_G * cos(b), INCLINE_LENGTH, INCLINE_DEPTH,
-    c->viscosity, c->phi, H, INCLINE_TOLERANCE);
+    INCLINE_LENGTH, INCLINE_DEPTH, c->viscosity, c->phi, H, INCLINE_TOLERANCE,
+    INCLINE_G * sin(b), -INCLINE_G * cos(b));
 }
 
 /* [deg] the friction angle that gives the acceleration a [m/s^2] at beta */
