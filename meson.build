@@ -67,13 +67,17 @@ inc = include_directories('include')
 subdir('include')
 subdir('core')
 subdir('plugins')
+subdir('tools')
 
-# The command links the kernel statically and exports its symbols, which
-# the plugins it loads resolve against (plugins link no kernel library).
-breach_exe = executable('breach', 'core/cli.c',
-  c_args : core_c_args,
-  dependencies : [breach_core_dep],
-  export_dynamic : true,
+# The command links the shared kernel: the plugins it loads resolve their
+# kernel symbols against the libbreach.so already in the process (plugins
+# link no kernel library).  Installed, it finds libbreach through a
+# relative run path.
+breach_exe = executable('breach', 'tools/cli.c',
+  include_directories : inc,
+  c_args : ['-DBREACH_PLUGIN_BUILD_DIR="@0@"'.format(plugin_build_dir)],
+  dependencies : [breach_tools_dep, breach_dep],
+  install_rpath : '$ORIGIN/..' / get_option('libdir'),
   install : true)
 
 subdir('tests')

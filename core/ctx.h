@@ -23,13 +23,6 @@ int breach_ctx_threads(const breach_ctx *ctx);
  * valid until the next call with the same slot (0..7).  NULL on OOM. */
 void *breach_ctx_scratch(breach_ctx *ctx, int slot, size_t bytes);
 
-/* Every timer, for the end-of-run report. */
-size_t breach_ctx_timer_count(const breach_ctx *ctx);
-breach_timer *breach_ctx_timer_at(breach_ctx *ctx, size_t i);
-const char *breach_timer_name(const breach_timer *t);
-double breach_timer_total(const breach_timer *t); /* [s] */
-long breach_timer_calls(const breach_timer *t);
-
 /* The context's plugin registry slot (created by the registry on first
  * use, freed with the context). */
 struct breach_registry;

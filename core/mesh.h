@@ -12,18 +12,12 @@ struct breach_mesh_options {
                               inverted element usually means a broken file) */
 };
 
-/* Allocate a mesh with coordinates, connectivity and region arrays (zeroed);
- * faces and groups are added by the caller. */
-int breach_mesh_create(breach_ctx *ctx, int dim, breach_idx n_nodes,
-                       breach_idx n_elems, struct breach_mesh **mesh);
-void breach_mesh_destroy(struct breach_mesh **mesh);
+/* breach_mesh_create, _load, _finish, _report and _destroy are in
+ * <breach/breach.h>; faces and groups of a created mesh are added by the
+ * caller. */
 /* Free the derived topology and bins (breach_mesh_finish builds them). */
 void breach_mesh_free_topology(struct breach_mesh *mesh);
 
-/* Read a mesh file, by extension: Gmsh .msh 4.1 (ASCII or binary) or Kratos
- * .mdpa.  Runs breach_mesh_finish. */
-int breach_mesh_load(breach_ctx *ctx, const char *path,
-                     struct breach_mesh **mesh);
 int breach_mesh_read_msh(breach_ctx *ctx, const char *path,
                          struct breach_mesh **mesh);
 int breach_mesh_read_mdpa(breach_ctx *ctx, const char *path,
@@ -48,10 +42,6 @@ int breach_mesh_from_geometry(breach_ctx *ctx, const breach_snode *geometry,
 /* The scene's `mesh` section: file (relative to base_dir) or geometry. */
 int breach_mesh_from_scene(breach_ctx *ctx, const breach_snode *mesh_node,
                            const char *base_dir, struct breach_mesh **mesh);
-
-/* Check elements (inverted or degenerate: error naming the element and its
- * nodes), then build the derived topology and the point-location bins. */
-int breach_mesh_finish(breach_ctx *ctx, struct breach_mesh *mesh);
 
 /* What finish needs to name entities as the source wrote them. */
 struct breach_mesh_source {
@@ -142,8 +132,6 @@ struct breach_mesh_quality {
 };
 void breach_mesh_quality(const struct breach_mesh *mesh,
                          struct breach_mesh_quality *q);
-/* Log a one-paragraph summary: counts, groups, quality. */
-void breach_mesh_report(breach_ctx *ctx, const struct breach_mesh *mesh);
 /* Bytes held by the mesh and its topology. */
 size_t breach_mesh_bytes(const struct breach_mesh *mesh);
 

@@ -1,6 +1,7 @@
 # The kernel is built once as a static archive (linked whole into
 # libbreach.so, and directly into the tests, which reach private functions)
-# with hidden visibility: only BREACH_EXPORT symbols leave libbreach.
+# with hidden visibility: only BREACH_EXPORT symbols leave libbreach.  It
+# draws nothing and parses no command line: that is tools/.
 
 core_sources = files(
   # context, registry, scheduler (ctx.c, registry.c, run.c, scheduler.c)
@@ -16,12 +17,10 @@ core_sources = files(
   'csr.c', 'solver.c', 'resistance.c',
   # constitutive-law services
   'constitutive.c',
-  # plots and reports
-  'plot.c', 'plot-draw.c', 'plot-results.c', 'plot-field.c', 'plot-chart.c', 'report.c',
 )
 
 core_deps = [m_dep, dl_dep, omp_dep, yaml_dep, hdf5_dep, ltdl_dep,
-             suitesparse_dep, sundials_dep, gmsh_dep, cairo_dep]
+             suitesparse_dep, sundials_dep, gmsh_dep]
 
 core_c_args = [
   '-DBREACH_BUILDING_LIBRARY',

@@ -21,18 +21,8 @@ int breach_registry_load(breach_ctx *ctx, enum breach_kind kind,
 const char *breach_registry_path(breach_ctx *ctx,
                                  const struct breach_plugin *plugin);
 
-/* One entry found by breach_registry_scan: the descriptor when the file
- * loaded and passed the checks, otherwise NULL and the reason. */
-struct breach_plugin_entry {
-  const char *path;
-  const struct breach_plugin *plugin;
-  const char *error;
-};
-typedef void (*breach_scan_fn)(void *user, const struct breach_plugin_entry *e);
-
-/* Every plugin file on the search path, in path order, then name order.
- * A file shadowed by one of the same name earlier on the path is skipped. */
-int breach_registry_scan(breach_ctx *ctx, breach_scan_fn fn, void *user);
+/* breach_registry_scan (every plugin file on the search path) is in
+ * <breach/breach.h>. */
 
 /* Kind from its name ("resistance"), or 0. */
 enum breach_kind breach_kind_from_name(const char *name);

@@ -20,7 +20,6 @@
 #include "fields.h"
 #include "mesh.h"
 #include "output.h"
-#include "plot.h"
 #include "registry.h"
 
 /* The scene format this kernel reads (`breach: 1` at the top of a scene). */
@@ -527,13 +526,8 @@ static int open_run(breach_run *run, const char *scene_path,
     rc = breach_output_create(ctx, dir, run->mesh, run->fields, output,
                               o->overwrite, &run->out);
   }
-  /* the probes' reference files, checked also by `breach check` */
-  if (!rc)
-    rc = breach_plot_copy_references(ctx, output, breach_scene_dir(run->scene),
-                                     dir);
-  /* the scene as run, for `breach report` */
-  if (!rc && !o->check_only)
-    rc = breach_report_copy_scene(ctx, scene_path, dir);
+  /* the program's own files (the command's: scene and probe references) */
+  if (!rc && o->version >= 2 && o->on_open) rc = o->on_open(o->hook_user, run, dir);
   if (!rc) rc = init_modules(run);
   if (!rc) rc = breach_scene_check_unused(ctx, run->scene);
   if (o->check_only) {
@@ -560,6 +554,10 @@ int breach_run_open(breach_ctx *ctx, const char *scene_path,
   breach_run *run = breach_calloc(ctx, 1, sizeof *run);
   if (!run) return BREACH_ERR_NOMEM;
   run->ctx = ctx;
+  if (o->version >= 2) {
+    run->hook_user = o->hook_user;
+    run->on_finish = o->on_finish;
+  }
   int rc = open_run(run, scene_path, o);
   if (rc) {
     /* keep the message: destroying may log */
@@ -619,4 +617,5 @@ const struct breach_param *breach_run_checkpoint_schema(void)
 
 double breach_run_time(const breach_run *run) { return run->clock.t; }
 long breach_run_steps(const breach_run *run) { return run->clock.steps; }
+const breach_scene *breach_run_scene(const breach_run *run) { return run->scene; }
 void breach_run_interrupt(breach_run *run) { run->interrupted = 1; }

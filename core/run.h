@@ -85,13 +85,14 @@ struct breach_run {
   long steps_at_start;
   volatile sig_atomic_t interrupted;
   bool progress_line_open;
+
+  /* the program's hooks (breach_run_options version 2) */
+  void *hook_user;
+  int (*on_finish)(void *user, breach_run *run, const char *dir, double wall_s);
 };
 
 /* Write a checkpoint of the whole run to `path`. */
 int breach_run_checkpoint(breach_run *run, const char *path);
-/* The kernel's own scene sections, for the scene reference. */
-const struct breach_param *breach_run_time_schema(void);
-const struct breach_param *breach_run_checkpoint_schema(void);
 
 /* Simulated time at which a checkpoint was written. */
 int breach_run_checkpoint_time(breach_ctx *ctx, const char *path, double *t);

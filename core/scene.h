@@ -5,17 +5,11 @@
 
 #include <breach/plugin.h>
 
-typedef struct breach_scene breach_scene;
+/* breach_scene_load, _root, _dir and _destroy are in <breach/breach.h>. */
 
-/* Parse a YAML scene file.  Errors name file:line:column. */
-int breach_scene_load(breach_ctx *ctx, const char *path, breach_scene **scene);
 /* Parse YAML text; `name` is used in locations (tests, fuzzing). */
 int breach_scene_parse(breach_ctx *ctx, const char *name, const char *text,
                        size_t len, breach_scene **scene);
-const breach_snode *breach_scene_root(const breach_scene *scene);
-/* Directory of the scene file (for relative paths), "." for parsed text. */
-const char *breach_scene_dir(const breach_scene *scene);
-void breach_scene_destroy(breach_scene **scene);
 
 /* Every key of `map` must be one of `keys` (NULL-terminated); otherwise
  * "file:line:col: unknown key 'dt_mx' in time (did you mean 'dt_max'?)".
@@ -26,17 +20,7 @@ int breach_snode_check_keys(breach_ctx *ctx, const breach_snode *map,
  * breach_snode_get (a key the kernel and the plugins do not know). */
 int breach_scene_check_unused(breach_ctx *ctx, const breach_scene *scene);
 
-/* The candidate nearest to `word` by edit distance, or NULL when none is
- * close enough to be a plausible typo. */
-const char *breach_suggest(const char *word, const char *const *candidates,
-                           size_t n);
-
-/* Factor f such that a value in unit `from` times f is in unit `to`
- * ("mm" -> "m": 1e-3).  Units are products of SI symbols with prefixes and
- * integer powers ("kg/m^3", "Pa s", "m/s^2", "l/s", "deg", "1").
- * BREACH_ERR_INPUT when the dimensions differ. */
-int breach_unit_factor(breach_ctx *ctx, const char *from, const char *to,
-                       double *factor);
+/* breach_suggest and breach_unit_factor are in <breach/breach.h>. */
 
 /* The plugin a PLUGIN-parameter value names: a scalar ("ergun") or a map
  * whose key `law` (else `plugin`, else `name`) gives it
@@ -76,8 +60,7 @@ int breach_params_create(breach_ctx *ctx, const struct breach_param *schema,
 void breach_params_destroy(breach_params **params,
                            void (*unmake)(struct breach_instance **inst));
 
-/* Markdown table describing a schema (for docs/scene-reference.md and
- * `breach plugins --describe`). */
-void breach_schema_write_markdown(FILE *f, const struct breach_param *schema);
+/* breach_schema_write_markdown (docs/scene-reference.md, `breach plugins
+ * --describe`) is in <breach/breach.h>. */
 
 #endif

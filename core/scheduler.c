@@ -18,7 +18,6 @@
 #include "ctx.h"
 #include "fields.h"
 #include "output.h"
-#include "plot.h"
 
 /* Times closer than this fraction of the current step are the same time:
  * a step that would stop this close short of an output time goes to it. */
@@ -371,8 +370,9 @@ int breach_run_execute(breach_run *run)
   }
   progress(run, run->clock.dt_prev, true);
   report(run);
-  return breach_report_write_timers(ctx, run->output_dir,
-                                    breach_wtime() - run->wall_start);
+  if (!run->on_finish) return BREACH_OK;
+  return run->on_finish(run->hook_user, run, run->output_dir,
+                        breach_wtime() - run->wall_start);
 }
 
 /* ------------------------------------------------------------------------ */

@@ -166,8 +166,21 @@ struct breach_run_options {
   enum breach_progress progress;
   bool check_only;           /* validate scene, mesh and plugins, then stop */
   bool overwrite;            /* allow writing into an existing output dir */
+  /* Since version 2: hooks through which the program driving the run adds
+   * its own files to the output directory `dir`; NULL: none.  A non-zero
+   * status from a hook is the call's status (record the error in the
+   * context). */
+  void *hook_user;           /* passed to the hooks */
+  /* Called by breach_run_open once the output directory exists, before the
+   * modules' init; in check mode `dir` is a scratch directory removed
+   * afterwards, so that the hook can check what it would write. */
+  int (*on_open)(void *user, breach_run *run, const char *dir);
+  /* Called by breach_run_execute after the last step's output, not for an
+   * interrupted or failed run; wall_s [s] is the time loop's wall time. */
+  int (*on_finish)(void *user, breach_run *run, const char *dir,
+                   double wall_s);
 };
-#define BREACH_RUN_OPTIONS_VERSION 1u
+#define BREACH_RUN_OPTIONS_VERSION 2u
 
 /* Read and validate the scene, load its plugins and mesh, create the
  * modules.  On failure *run is NULL and the context holds the error. */
@@ -185,6 +198,103 @@ BREACH_EXPORT void breach_run_destroy(breach_run **run);
 /* Simulated time and accepted step count. */
 BREACH_EXPORT double breach_run_time(const breach_run *run);
 BREACH_EXPORT long breach_run_steps(const breach_run *run);
+
+/* ======================================================================== */
+/* For tools: what the `breach` command, its plots and reports use of the    */
+/* kernel.  A program needs no private header to list plugins, document      */
+/* schemas, read meshes and scenes, or add its own files to a run's output.  */
+
+/* Types of <breach/plugin.h> named here (a repeated typedef is valid C11). */
+typedef struct breach_snode breach_snode;
+typedef struct breach_timer breach_timer;
+typedef int32_t breach_idx;
+struct breach_mesh;
+struct breach_param;
+struct breach_plugin;
+
+/* The candidate nearest to `word` by edit distance, or NULL when none is
+ * close enough to be a plausible typo (for "did you mean" hints).  Returns
+ * one of `candidates` (borrowed). */
+BREACH_EXPORT const char *breach_suggest(const char *word,
+                                         const char *const *candidates,
+                                         size_t n);
+/* Factor f such that a value in unit `from` times f is in unit `to`
+ * ("ms" -> "s": 1e-3).  Units are products of SI symbols with prefixes and
+ * integer powers ("kg/m^3", "Pa s", "l/s", "deg", "1").  BREACH_ERR_INPUT
+ * with a message when a unit is unknown or the dimensions differ. */
+BREACH_EXPORT int breach_unit_factor(breach_ctx *ctx, const char *from,
+                                     const char *to, double *factor);
+
+/* Timers of the context, in the order they were first asked for with
+ * breach_timer_get: the i-th (borrowed, NULL when i >= count), its name,
+ * its accumulated wall time [s] and how many start/stop pairs it saw. */
+BREACH_EXPORT size_t breach_ctx_timer_count(const breach_ctx *ctx);
+BREACH_EXPORT breach_timer *breach_ctx_timer_at(breach_ctx *ctx, size_t i);
+BREACH_EXPORT const char *breach_timer_name(const breach_timer *t);
+BREACH_EXPORT double breach_timer_total(const breach_timer *t); /* [s] */
+BREACH_EXPORT long breach_timer_calls(const breach_timer *t);
+
+/* Scene files.  A scene is YAML with locations; its nodes are read with the
+ * breach_snode_* functions of <breach/plugin.h>. */
+typedef struct breach_scene breach_scene;
+/* Parse a YAML file.  Errors name file:line:column; on failure *scene is
+ * NULL. */
+BREACH_EXPORT int breach_scene_load(breach_ctx *ctx, const char *path,
+                                    breach_scene **scene);
+/* The top-level node (borrowed from the scene). */
+BREACH_EXPORT const breach_snode *breach_scene_root(const breach_scene *scene);
+/* Directory of the scene file, for its relative paths (borrowed). */
+BREACH_EXPORT const char *breach_scene_dir(const breach_scene *scene);
+BREACH_EXPORT void breach_scene_destroy(breach_scene **scene);
+
+/* Meshes (struct breach_mesh in <breach/plugin.h>). */
+/* Read a mesh file by extension (Gmsh .msh 4.1, Kratos .mdpa) and build its
+ * derived topology.  Errors name the file and the entity. */
+BREACH_EXPORT int breach_mesh_load(breach_ctx *ctx, const char *path,
+                                   struct breach_mesh **mesh);
+/* A new mesh with zeroed coordinates, connectivity and region arrays of
+ * the given sizes, for the caller to fill (dim 2 or 3); then call
+ * breach_mesh_finish. */
+BREACH_EXPORT int breach_mesh_create(breach_ctx *ctx, int dim,
+                                     breach_idx n_nodes, breach_idx n_elems,
+                                     struct breach_mesh **mesh);
+/* Check the elements (an inverted or degenerate one is BREACH_ERR_INPUT
+ * naming it), then build the derived topology and point location. */
+BREACH_EXPORT int breach_mesh_finish(breach_ctx *ctx, struct breach_mesh *mesh);
+/* Log a one-paragraph summary at INFO: counts, groups, quality. */
+BREACH_EXPORT void breach_mesh_report(breach_ctx *ctx,
+                                      const struct breach_mesh *mesh);
+BREACH_EXPORT void breach_mesh_destroy(struct breach_mesh **mesh);
+
+/* Plugins on the search path, as found by breach_registry_scan: the
+ * descriptor when the file loaded and passed the ABI checks, otherwise
+ * NULL and the reason.  Everything is borrowed for the callback's
+ * duration. */
+struct breach_plugin_entry {
+  const char *path;
+  const struct breach_plugin *plugin;
+  const char *error;
+};
+typedef void (*breach_scan_fn)(void *user, const struct breach_plugin_entry *e);
+/* Call fn for every plugin file on the search path, in path order, then
+ * name order; a file shadowed by one of the same name earlier on the path
+ * is skipped. */
+BREACH_EXPORT int breach_registry_scan(breach_ctx *ctx, breach_scan_fn fn,
+                                       void *user);
+
+/* Parameter schemas as a Markdown table (name, type, unit, default, doc). */
+BREACH_EXPORT void breach_schema_write_markdown(FILE *f,
+                                                const struct breach_param *schema);
+/* The kernel's own scene sections `time` and `checkpoint` (static). */
+BREACH_EXPORT const struct breach_param *breach_run_time_schema(void);
+BREACH_EXPORT const struct breach_param *breach_run_checkpoint_schema(void);
+
+/* The scene of a run (borrowed from the run; valid in the hooks of
+ * breach_run_options). */
+BREACH_EXPORT const breach_scene *breach_run_scene(const breach_run *run);
+
+/* End of the additions for tools. */
+/* ======================================================================== */
 
 #ifdef __cplusplus
 }

@@ -54,13 +54,14 @@ unit_tests += {
   'pfem2-input' : files('pfem2-input.c'),
 }
 
-# plots and reports: fontconfig's process-lifetime cache is not a leak
+# plots and reports (the tools' code, tools/, on the static kernel):
+# fontconfig's process-lifetime cache is not a leak
 plot_env = test_env
 plot_env.set('LSAN_OPTIONS', 'suppressions=' +
              meson.current_source_dir() / 'lsan-fontconfig.supp')
 test('unit/plot',
   executable('unit-plot', 'plot.c',
-    dependencies : [test_common_dep],
+    dependencies : [breach_tools_dep, test_common_dep],
     export_dynamic : true),
   suite : 'unit',
   env : plot_env,

@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ctx.h"
 #include "plot.h"
 
 /* [px] default width of the drawing area: fits a report column. */

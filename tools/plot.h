@@ -1,13 +1,21 @@
 /* Plots of a run directory (field images from run.h5, charts from the
- * probe and series CSVs) and the HTML report, drawn with cairo.  Private.
- * docs/plotting.md describes the commands for users. */
-#ifndef BREACH_CORE_PLOT_H
-#define BREACH_CORE_PLOT_H
+ * probe and series CSVs) and the HTML report, drawn with cairo.  Private to
+ * tools/: built on the public headers only.  docs/plotting.md describes the
+ * commands for users. */
+#ifndef BREACH_TOOLS_PLOT_H
+#define BREACH_TOOLS_PLOT_H
 
 #include <cairo.h>
 #include <stdio.h>
 
 #include <breach/plugin.h>
+
+/* ------------------------------------------------------------------------ */
+/* Allocation that records BREACH_ERR_NOMEM in ctx (tools.c) */
+
+void *tool_calloc(breach_ctx *ctx, size_t n, size_t size);
+void *tool_realloc(breach_ctx *ctx, void *p, size_t n, size_t size);
+char *tool_strdup(breach_ctx *ctx, const char *s);
 
 /* ------------------------------------------------------------------------ */
 /* Colour maps */
@@ -189,6 +197,9 @@ int breach_plot_png_bytes(breach_ctx *ctx, cairo_surface_t *s,
  * them, run it (with its own options) and return true with the exit
  * status in *status; otherwise return false. */
 bool breach_plot_dispatch(int argc, char **argv, int *status);
+
+/* The command writes these into a run's output directory through the hooks
+ * of breach_run_options. */
 
 /* Copy the scene file into the output directory as scene.yaml. */
 int breach_report_copy_scene(breach_ctx *ctx, const char *scene_path,

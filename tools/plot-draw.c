@@ -5,9 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ctx.h"
 #include "plot.h"
-#include "scene.h"
 
 /* Viridis (van der Walt and Smith, matplotlib 1.5), the perceptually
  * uniform sequential map, sampled at nine equally spaced points in sRGB

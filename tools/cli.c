@@ -1,4 +1,4 @@
-/* The `breach` command. */
+/* The `breach` command: a program on the kernel's public API. */
 #include <getopt.h>
 #include <stdarg.h>
 #include <signal.h>
@@ -7,12 +7,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "ctx.h"
-#include "mesh.h"
-#include "registry.h"
+#include <breach/plugin.h>
+
 #include "plot.h"
-#include "run.h"
-#include "scene.h"
 
 /* Exit status of the command: success, an error in the input or the run,
  * a usage error, and an interrupted run (checkpoint written), as shells
@@ -77,10 +74,42 @@ __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ..
   return EXIT_USAGE;
 }
 
+/* What the command adds to a run's output directory, for `breach report`
+ * and `breach plot`. */
+struct run_files {
+  breach_ctx *ctx;
+  const char *scene_path;
+  bool check_only;
+};
+
+/* The probes' reference files (checked by `breach check` too) and the
+ * scene as run. */
+static int on_run_open(void *user, breach_run *run, const char *dir)
+{
+  struct run_files *rf = user;
+  const breach_scene *scene = breach_run_scene(run);
+  const breach_snode *root = breach_scene_root(scene);
+  BREACH_CALL(breach_plot_copy_references(rf->ctx, breach_snode_get(root, "output"),
+                                          breach_scene_dir(scene), dir));
+  if (rf->check_only) return BREACH_OK;
+  return breach_report_copy_scene(rf->ctx, rf->scene_path, dir);
+}
+
+/* The timers of a finished run. */
+static int on_run_finish(void *user, breach_run *run, const char *dir,
+                         double wall_s)
+{
+  (void)run;
+  struct run_files *rf = user;
+  return breach_report_write_timers(rf->ctx, dir, wall_s);
+}
+
 static int cmd_run(breach_ctx *ctx, const char *scene, const char *output,
                    const char *restart, bool overwrite,
                    enum breach_progress progress, bool check_only)
 {
+  struct run_files files = {.ctx = ctx, .scene_path = scene,
+                            .check_only = check_only};
   struct breach_run_options o = {
     .version = BREACH_RUN_OPTIONS_VERSION,
     .output_dir = output,
@@ -88,6 +117,9 @@ static int cmd_run(breach_ctx *ctx, const char *scene, const char *output,
     .progress = progress,
     .check_only = check_only,
     .overwrite = overwrite || restart != NULL,
+    .hook_user = &files,
+    .on_open = on_run_open,
+    .on_finish = on_run_finish,
   };
   breach_run *run = NULL;
   if (breach_run_open(ctx, scene, &o, &run)) return fail(ctx);

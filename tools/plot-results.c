@@ -8,16 +8,95 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "ctx.h"
-#include "mesh.h"
-#include "output.h"
 #include "plot.h"
-#include "scene.h"
 
 /* Longest field or group name read from the file. */
 #define RESULTS_NAME_MAX 128
 /* Field names listed in an error message about an unknown field. */
 #define RESULTS_LIST_MAX 12
+
+/* ------------------------------------------------------------------------ */
+/* HDF5 plumbing (the reading half of what the kernel's output uses) */
+
+/* HDF5 prints its error stack on every failure unless told not to; that
+ * setting is library state, so each call that reads turns the printing off
+ * on entry and restores it on exit. */
+struct h5_quiet {
+  H5E_auto2_t func;
+  void *data;
+};
+
+static void h5_quiet_begin(struct h5_quiet *q)
+{
+  q->func = NULL;
+  q->data = NULL;
+  H5Eget_auto2(H5E_DEFAULT, &q->func, &q->data);
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+static void h5_quiet_end(const struct h5_quiet *q)
+{
+  H5Eset_auto2(H5E_DEFAULT, q->func, q->data);
+}
+
+struct h5_desc {
+  char *buf;
+  size_t size;
+};
+
+/* Walking inward, the last description is the most specific one. */
+static herr_t take_desc(unsigned n, const H5E_error2_t *e, void *user)
+{
+  struct h5_desc *w = user;
+  if (e->desc && *e->desc) snprintf(w->buf, w->size, "%s", e->desc);
+  return 0;
+}
+
+/* The most specific message on HDF5's error stack, written into buf. */
+static const char *h5_what(char *buf, size_t size)
+{
+  struct h5_desc w = {buf, size};
+  snprintf(buf, size, "unknown HDF5 error");
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, take_desc, &w);
+  return buf;
+}
+
+/* A scalar attribute; negative when missing or unreadable. */
+static int attr_get(hid_t loc, const char *name, hid_t type, void *v)
+{
+  if (H5Aexists(loc, name) <= 0) return -1;
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  if (a < 0) return -1;
+  int rc = H5Aread(a, type, v) < 0 ? -1 : 0;
+  H5Aclose(a);
+  return rc;
+}
+
+static int h5_attr_get_double(hid_t loc, const char *name, double *v)
+{
+  return attr_get(loc, name, H5T_NATIVE_DOUBLE, v);
+}
+
+static int h5_attr_get_long(hid_t loc, const char *name, long *v)
+{
+  return attr_get(loc, name, H5T_NATIVE_LONG, v);
+}
+
+/* Whether every component of the path "a/b/c" under loc exists (H5Lexists
+ * wants every parent to exist, so one level at a time). */
+static bool h5_exists(hid_t loc, const char *path)
+{
+  char part[RESULTS_NAME_MAX + 64];
+  size_t len = strlen(path);
+  if (len == 0 || len >= sizeof part) return false;
+  for (size_t i = 1; i <= len; i++) {
+    if (path[i] != '/' && path[i] != '\0') continue;
+    memcpy(part, path, i);
+    part[i] = '\0';
+    if (H5Lexists(loc, part, H5P_DEFAULT) <= 0) return false;
+  }
+  return true;
+}
 
 struct breach_results {
   breach_ctx *ctx;
@@ -44,7 +123,7 @@ static int h5_fail(breach_results *r, const char *doing)
 {
   char what[256];
   return BREACH_ERROR(r->ctx, BREACH_ERR_IO, "%s: cannot read %s: %s", r->path,
-                      doing, breach_h5_what(what, sizeof what));
+                      doing, h5_what(what, sizeof what));
 }
 
 /* A 1-D or 2-D double dataset; expect_rows (or (size_t)-1 for any) is
@@ -67,7 +146,7 @@ static int read_doubles(breach_results *r, hid_t loc, const char *name,
                         (unsigned long long)dims[0], expect_rows);
   }
   size_t n = (size_t)dims[0] * (size_t)(rank == 2 ? dims[1] : 1);
-  double *v = breach_calloc(r->ctx, n ? n : 1, sizeof *v);
+  double *v = tool_calloc(r->ctx, n ? n : 1, sizeof *v);
   if (!v) {
     H5Dclose(ds);
     return BREACH_ERR_NOMEM;
@@ -125,6 +204,17 @@ static int topology_rows(breach_results *r, size_t *n)
   return BREACH_OK;
 }
 
+
+/* The mesh's derived topology; a bad element is reported with the file. */
+static int finish_mesh(breach_results *r)
+{
+  int rc = breach_mesh_finish(r->ctx, r->mesh);
+  if (!rc) return BREACH_OK;
+  char msg[1024];
+  snprintf(msg, sizeof msg, "%s", breach_error_message(r->ctx));
+  return BREACH_ERROR(r->ctx, breach_error_code(r->ctx) ? breach_error_code(r->ctx) : rc,
+                      "%s: %s", r->path, msg);
+}
 
 /* ------------------------------------------------------------------------ */
 /* Planar slices of tetrahedra */
@@ -194,9 +284,9 @@ static int build_slice(breach_results *r, const double *xyz, const breach_idx *t
   for (size_t i = 0; i < nn; i++)
     if (fabs(xyz[3 * i + ax] - value) < nudge) value += 2 * nudge;
   /* crossing edges, then the slice triangles */
-  breach_idx *edges = breach_calloc(ctx, 8 * ne + 2, sizeof *edges);
-  breach_idx *tris = breach_calloc(ctx, 6 * ne + 1, sizeof *tris);
-  breach_idx *parent = breach_calloc(ctx, 2 * ne + 1, sizeof *parent);
+  breach_idx *edges = tool_calloc(ctx, 8 * ne + 2, sizeof *edges);
+  breach_idx *tris = tool_calloc(ctx, 6 * ne + 1, sizeof *tris);
+  breach_idx *parent = tool_calloc(ctx, 2 * ne + 1, sizeof *parent);
   int rc = edges && tris && parent ? BREACH_OK : BREACH_ERR_NOMEM;
   size_t n_edges = 0, n_tris = 0;
   for (size_t e = 0; !rc && e < ne; e++) {
@@ -223,9 +313,9 @@ static int build_slice(breach_results *r, const double *xyz, const breach_idx *t
     rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "--slice %c=%g cuts no element",
                       "xyz"[ax], r->slice_value);
   if (!rc) {
-    r->slice_a = breach_calloc(ctx, n_unique, sizeof *r->slice_a);
-    r->slice_b = breach_calloc(ctx, n_unique, sizeof *r->slice_b);
-    r->slice_w = breach_calloc(ctx, n_unique, sizeof *r->slice_w);
+    r->slice_a = tool_calloc(ctx, n_unique, sizeof *r->slice_a);
+    r->slice_b = tool_calloc(ctx, n_unique, sizeof *r->slice_b);
+    r->slice_w = tool_calloc(ctx, n_unique, sizeof *r->slice_w);
     if (!r->slice_a || !r->slice_b || !r->slice_w) rc = BREACH_ERR_NOMEM;
   }
   for (size_t i = 0; !rc && i < n_unique; i++) {
@@ -275,8 +365,7 @@ static int build_slice(breach_results *r, const double *xyz, const breach_idx *t
     r->src_elems = ne;
     snprintf(r->slice_text, sizeof r->slice_text, " on %c = %g m", "xyz"[ax],
              r->slice_value);
-    struct breach_mesh_source src = {.name = r->path};
-    rc = breach_mesh_finish_source(ctx, r->mesh, &src);
+    rc = finish_mesh(r);
   }
   free(edges);
   free(tris);
@@ -293,7 +382,7 @@ static int read_slice(breach_results *r)
   int rc = cols == 3 ? topology_rows(r, &ne)
                      : BREACH_ERROR(r->ctx, BREACH_ERR_INPUT, "%s: "
                                     "/mesh/coordinates is not n x 3", r->path);
-  breach_idx *tet = rc ? NULL : breach_calloc(r->ctx, 4 * ne + 1, sizeof *tet);
+  breach_idx *tet = rc ? NULL : tool_calloc(r->ctx, 4 * ne + 1, sizeof *tet);
   if (!rc && !tet) rc = BREACH_ERR_NOMEM;
   if (!rc) {
     hid_t ds = H5Dopen2(r->file, "mesh/topology", H5P_DEFAULT);
@@ -326,7 +415,7 @@ static int read_mesh(breach_results *r)
   hid_t g = H5Gopen2(r->file, "mesh", H5P_DEFAULT);
   if (g < 0) return h5_fail(r, "/mesh");
   long dim = 0;
-  int ok = breach_h5_attr_get_long(g, "dim", &dim);
+  int ok = h5_attr_get_long(g, "dim", &dim);
   H5Gclose(g);
   BREACH_CHECK(ok == 0, ctx, BREACH_ERR_INPUT, "%s: /mesh has no dim attribute",
                r->path);
@@ -355,8 +444,7 @@ static int read_mesh(breach_results *r)
   }
   free(xyz);
   if (!rc) {
-    struct breach_mesh_source src = {.name = r->path};
-    rc = breach_mesh_finish_source(ctx, r->mesh, &src);
+    rc = finish_mesh(r);
   }
   return rc;
 }
@@ -383,11 +471,11 @@ static int read_steps(breach_results *r)
     return h5_fail(r, "the output steps");
   BREACH_CHECK(r->n_steps > 0, r->ctx, BREACH_ERR_INPUT, "%s holds no output "
                "time yet", r->path);
-  r->times = breach_calloc(r->ctx, r->n_steps, sizeof *r->times);
+  r->times = tool_calloc(r->ctx, r->n_steps, sizeof *r->times);
   if (!r->times) return BREACH_ERR_NOMEM;
   for (size_t k = 0; k < r->n_steps; k++) {
     hid_t g = H5Gopen2(r->file, r->groups[k], H5P_DEFAULT);
-    int rc = g >= 0 ? breach_h5_attr_get_double(g, "time", &r->times[k]) : -1;
+    int rc = g >= 0 ? h5_attr_get_double(g, "time", &r->times[k]) : -1;
     if (g >= 0) H5Gclose(g);
     BREACH_CHECK(rc == 0 && isfinite(r->times[k]), r->ctx, BREACH_ERR_INPUT,
                  "%s: group %s has no time attribute", r->path, r->groups[k]);
@@ -404,7 +492,7 @@ static int open_impl(breach_results *r, const char *dir)
   BREACH_CHECK(S_ISDIR(st.st_mode), ctx, BREACH_ERR_INPUT, "'%s' is not a run "
                "directory", dir);
   size_t len = strlen(dir) + sizeof "/run.h5";
-  r->path = breach_calloc(ctx, len, 1);
+  r->path = tool_calloc(ctx, len, 1);
   if (!r->path) return BREACH_ERR_NOMEM;
   snprintf(r->path, len, "%s/run.h5", dir);
   BREACH_CHECK(stat(r->path, &st) == 0, ctx, BREACH_ERR_IO, "%s: %s (not the "
@@ -417,7 +505,7 @@ static int open_impl(breach_results *r, const char *dir)
   if (r->file < 0) {
     char what[256];
     return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: not an HDF5 file (%s)",
-                        r->path, breach_h5_what(what, sizeof what));
+                        r->path, h5_what(what, sizeof what));
   }
   BREACH_CALL(read_mesh(r));
   return read_steps(r);
@@ -432,16 +520,16 @@ int breach_results_open_slice(breach_ctx *ctx, const char *dir, int axis,
                               double value, breach_results **out)
 {
   *out = NULL;
-  breach_results *r = breach_calloc(ctx, 1, sizeof *r);
+  breach_results *r = tool_calloc(ctx, 1, sizeof *r);
   if (!r) return BREACH_ERR_NOMEM;
   r->ctx = ctx;
   r->slice_axis = axis;
   r->slice_value = value;
   r->file = H5I_INVALID_HID;
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  struct h5_quiet q;
+  h5_quiet_begin(&q);
   int rc = open_impl(r, dir);
-  breach_h5_quiet_end(&q);
+  h5_quiet_end(&q);
   if (rc) {
     breach_results_destroy(&r);
     return rc;
@@ -545,14 +633,14 @@ int breach_results_field_names(breach_results *r, size_t step, char ***names,
   *names = NULL;
   *n = 0;
   struct name_list l = {0};
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  struct h5_quiet q;
+  h5_quiet_begin(&q);
   hid_t g = H5Gopen2(r->file, r->groups[step], H5P_DEFAULT);
   herr_t it = g >= 0 ? H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, NULL,
                                   collect_field, &l)
                      : -1;
   if (g >= 0) H5Gclose(g);
-  breach_h5_quiet_end(&q);
+  h5_quiet_end(&q);
   if (it < 0) {
     for (size_t i = 0; i < l.n; i++) free(l.names[i]);
     free(l.names);
@@ -615,7 +703,7 @@ static int slice_field(breach_results *r, struct breach_result_field *f)
   const struct breach_mesh *m = r->mesh;
   size_t nc = (size_t)f->ncomp;
   size_t n = f->location == BREACH_LOC_NODE ? (size_t)m->n_nodes : (size_t)m->n_elems;
-  double *v = breach_calloc(r->ctx, n * nc + 1, sizeof *v);
+  double *v = tool_calloc(r->ctx, n * nc + 1, sizeof *v);
   if (!v) {
     free(f->values);
     f->values = NULL;
@@ -655,7 +743,7 @@ static int field_impl(breach_results *r, size_t step, const char *name,
   hid_t ds = H5Dopen2(r->file, path, H5P_DEFAULT);
   if (ds < 0) return h5_fail(r, path);
   long loc = -1;
-  breach_h5_attr_get_long(ds, "location", &loc);
+  h5_attr_get_long(ds, "location", &loc);
   read_unit(ds, f->unit, sizeof f->unit);
   H5Dclose(ds);
   BREACH_CHECK(loc == BREACH_LOC_NODE || loc == BREACH_LOC_ELEM, r->ctx,
@@ -676,10 +764,10 @@ int breach_results_field(breach_results *r, size_t step, const char *name,
                          struct breach_result_field *f)
 {
   memset(f, 0, sizeof *f);
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  struct h5_quiet q;
+  h5_quiet_begin(&q);
   int rc = field_impl(r, step, name, f);
-  breach_h5_quiet_end(&q);
+  h5_quiet_end(&q);
   return rc;
 }
 
@@ -690,11 +778,11 @@ int breach_results_particles(breach_results *r, size_t step, double **xyz,
   *n = 0;
   char path[64];
   snprintf(path, sizeof path, "%s/particles/coordinates", r->groups[step]);
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  struct h5_quiet q;
+  h5_quiet_begin(&q);
   int rc = BREACH_OK;
   /* particles of a 3D run are not projected onto a slice */
-  if (r->slice_axis < 0 && breach_h5_exists(r->file, path)) {
+  if (r->slice_axis < 0 && h5_exists(r->file, path)) {
     size_t rows = 0, cols = 0;
     double *v = NULL;
     rc = read_doubles(r, r->file, path, (size_t)-1, &rows, &cols, &v);
@@ -706,7 +794,7 @@ int breach_results_particles(breach_results *r, size_t step, double **xyz,
       *xyz = v;
     }
   }
-  breach_h5_quiet_end(&q);
+  h5_quiet_end(&q);
   return rc;
 }
 
@@ -716,8 +804,8 @@ const char *breach_results_unit(breach_results *r, const char *name)
   r->unit[0] = '\0';
   if (strlen(name) >= RESULTS_NAME_MAX) return r->unit;
   snprintf(path, sizeof path, "%s/%s", r->groups[r->n_steps - 1], name);
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  struct h5_quiet q;
+  h5_quiet_begin(&q);
   char *unit = r->unit;
   unit[0] = '\0';
   if (H5Lexists(r->file, path, H5P_DEFAULT) > 0) {
@@ -727,6 +815,6 @@ const char *breach_results_unit(breach_results *r, const char *name)
       H5Dclose(ds);
     }
   }
-  breach_h5_quiet_end(&q);
+  h5_quiet_end(&q);
   return unit;
 }

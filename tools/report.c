@@ -9,7 +9,6 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "ctx.h"
 #include "plot.h"
 
 /* [px] figure widths in the report: a field's drawing area, a chart. */
@@ -183,13 +182,13 @@ static int list_csv(breach_ctx *ctx, const char *dir, const char *prefix,
     if (len <= plen + 4 || strncmp(e->d_name, prefix, plen) != 0 ||
         strcmp(e->d_name + len - 4, ".csv") != 0)
       continue;
-    char **p = breach_realloc(ctx, *names, *n + 1, sizeof *p);
+    char **p = tool_realloc(ctx, *names, *n + 1, sizeof *p);
     if (!p) {
       rc = BREACH_ERR_NOMEM;
       break;
     }
     *names = p;
-    p[*n] = breach_calloc(ctx, len - plen - 3, 1);
+    p[*n] = tool_calloc(ctx, len - plen - 3, 1);
     if (!p[*n]) {
       rc = BREACH_ERR_NOMEM;
       break;
