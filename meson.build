@@ -77,6 +77,7 @@ breach_exe = executable('breach', 'tools/cli.c',
   include_directories : inc,
   c_args : ['-DBREACH_PLUGIN_BUILD_DIR="@0@"'.format(plugin_build_dir)],
   dependencies : [breach_tools_dep, breach_dep],
+  implicit_include_directories : false,
   install_rpath : '$ORIGIN/..' / get_option('libdir'),
   install : true)
 
