@@ -8,6 +8,7 @@ unit_tests += {
   'ctx' : files('ctx.c'),
   'registry' : files('registry.c'),
   'scheduler' : files('scheduler.c'),
+  'run-hooks' : files('run-hooks.c'),
 }
 
 # scene, parameters, units
