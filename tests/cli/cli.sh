@@ -78,7 +78,20 @@ expect_error "missing plugin" "missing-plugin.yaml:[0-9]+:[0-9]+: no module plug
 expect_error "plugin of another ABI" "abi-plugin.yaml:[0-9]+:[0-9]+: .*ABI 3.0" check "$data/abi-plugin.yaml"
 expect_error "plugin error" "injected error in drop" run -p none -o "$tmp/plugin-error" "$data/plugin-error.yaml"
 expect_error "plugin NaN" "NaN at point" run -p none -o "$tmp/plugin-nan" "$data/plugin-nan.yaml"
+expect_error "two writers of a field" "two-writers.yaml:12:5: field 'decay_u' has two writers: b and a at .*two-writers.yaml:11:5" check "$data/two-writers.yaml"
+expect_error "a read nobody writes" "missing-writer.yaml:[0-9]+:[0-9]+: field 'decay_v', which into reads, has no writer" check "$data/missing-writer.yaml"
+expect_error "reader and writer disagree on components" "mismatched-components.yaml:[0-9]+:[0-9]+: field 'decay_u': into declares 2 components, a at .*:11:5 declares 1" check "$data/mismatched-components.yaml"
+expect_error "reader and writer disagree on location" "mismatched-location.yaml:[0-9]+:[0-9]+: field 'decay_u': into declares it on elements, a at .*:11:5 on nodes" check "$data/mismatched-location.yaml"
+expect_error "binding of an undeclared name" "unknown-binding.yaml:11:[0-9]+: a: fields.decay_x binds a field the plugin does not declare \\(did you mean 'decay_u'" check "$data/unknown-binding.yaml"
+expect_error "binding onto another writer's field" "bound-twice.yaml:[0-9]+:[0-9]+: field 'u_b' has two writers: sum and b" check "$data/bound-twice.yaml"
+expect_error "module key contradicts physics" "physics-disagrees.yaml:15:16: fluid-levelset: density = 1000 kg/m\\^3 disagrees with .*physics-disagrees.yaml:11:18: physics.water_density = 998" check "$data/physics-disagrees.yaml"
 expect_error "water outside the mesh" "fluid-water-outside.yaml:[0-9]+:[0-9]+: fluid-levelset: initial water box 0.*holds no node" run -p none -f -o "$tmp/water-outside" "$data/fluid-water-outside.yaml"
+
+# two instances of one plugin side by side, their fields bound apart
+"$breach" -l warn run -p none -o "$tmp/two" "$BREACH_TEST_DATA/two-instances.yaml" 2>"$tmp/err" ||
+  fail "two instances: $(cat "$tmp/err")"
+h5dump -H "$tmp/two/run.h5" 2>/dev/null | grep -q 'u_b' || [ ! -x "$(command -v h5dump)" ] ||
+  fail "two instances: run.h5 has no u_b"
 
 if [ "$failures" -ne 0 ]; then
   echo "cli: $failures failure(s)"

@@ -1,0 +1,15 @@
+breach: 1
+mesh:
+  geometry:
+    dim: 2
+    size: 0.5
+    polygons:
+      - region: box
+        points: [[0, 0], [1, 0], [1, 1], [0, 1]]
+time: {end: 0.1, dt_max: 0.01}
+modules:
+  - {name: a, plugin: test-decay}
+transfers:
+  - name: into
+    plugin: copy
+    params: {from: decay_u, to: copy_of_u, components: 2}
