@@ -9,7 +9,16 @@
  *                     history
  *   /blobs/<prefix><key>  uint8, 1-D
  * Doubles are stored as H5T_NATIVE_DOUBLE so a restart reads back the very
- * bits that were saved. */
+ * bits that were saved.
+ *
+ * In-memory checkpoints (breach_checkpoint_memory_create) hold the same
+ * content without HDF5, for the scheduler's cycle-start snapshots: records
+ * packed one after the other in one arena, each a header (key length, data
+ * length), the key with its NUL and the data, padded to 8 bytes.  There
+ * every allocated field is kept (all slots), not only STATE fields, so that
+ * a restore puts back the whole state.  Clearing keeps the arena, so
+ * snapshots after the first allocate nothing unless the state grew
+ * (particles); the arena then doubles.  Get scans the records. */
 #include <hdf5.h>
 
 #include "ctx.h"
@@ -36,7 +45,21 @@ struct breach_checkpoint {
   bool failed;             /* a write failed: close discards the file */
   int fail_code;
   char prefix[CHECKPOINT_KEY_MAX + 1];
+  /* in memory (see the top of the file) */
+  bool memory;
+  unsigned char *arena;
+  size_t used, cap;        /* bytes */
 };
+
+/* Record alignment in the in-memory arena [bytes]: doubles stay aligned. */
+#define MEM_ALIGN 8
+
+struct mem_header {
+  uint64_t key_bytes;      /* with the NUL, before padding */
+  uint64_t data_bytes;
+};
+
+static size_t mem_pad(size_t n) { return (n + MEM_ALIGN - 1) / MEM_ALIGN * MEM_ALIGN; }
 
 /* ------------------------------------------------------------------------ */
 /* HDF5 plumbing (shared with output.c through output.h) */
@@ -156,6 +179,7 @@ static int h5_fail(breach_checkpoint *cp, const char *doing)
 static void checkpoint_free(breach_checkpoint *cp)
 {
   if (!cp) return;
+  free(cp->arena);
   if (cp->file >= 0) H5Fclose(cp->file);
   free(cp->path);
   free(cp->tmp);
@@ -283,6 +307,10 @@ int breach_checkpoint_close(breach_checkpoint **pcp)
   breach_checkpoint *cp = *pcp;
   if (!cp) return BREACH_OK;
   *pcp = NULL;
+  if (cp->memory) {
+    checkpoint_free(cp);
+    return BREACH_OK;
+  }
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = BREACH_OK;
@@ -391,8 +419,12 @@ static int save_impl(breach_checkpoint *cp, breach_fields *fs)
   return rc;
 }
 
+static int mem_save_fields(breach_checkpoint *cp, breach_fields *fs);
+static int mem_load_fields(breach_checkpoint *cp, breach_fields *fs);
+
 int breach_checkpoint_save_fields(breach_checkpoint *cp, breach_fields *fs)
 {
+  if (cp->memory) return mem_save_fields(cp, fs);
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = save_impl(cp, fs);
@@ -535,6 +567,7 @@ static int load_impl(breach_checkpoint *cp, breach_fields *fs)
 
 int breach_checkpoint_load_fields(breach_checkpoint *cp, breach_fields *fs)
 {
+  if (cp->memory) return mem_load_fields(cp, fs);
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = load_impl(cp, fs);
@@ -594,9 +627,15 @@ static int put_impl(breach_checkpoint *cp, const char *key, const void *data,
   return BREACH_OK;
 }
 
+static int mem_put(breach_checkpoint *cp, const char *key, const void *data,
+                   size_t bytes);
+static int mem_get(breach_checkpoint *cp, const char *key, void *data,
+                   size_t *bytes);
+
 int breach_checkpoint_put(breach_checkpoint *cp, const char *key,
                           const void *data, size_t bytes)
 {
+  if (cp->memory) return mem_put(cp, key, data, bytes);
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = put_impl(cp, key, data, bytes);
@@ -643,9 +682,196 @@ static int get_impl(breach_checkpoint *cp, const char *key, void *data,
 int breach_checkpoint_get(breach_checkpoint *cp, const char *key, void *data,
                           size_t *bytes)
 {
+  if (cp->memory) return mem_get(cp, key, data, bytes);
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = get_impl(cp, key, data, bytes);
   breach_h5_quiet_end(&q);
   return rc;
+}
+
+/* ------------------------------------------------------------------------ */
+/* In memory */
+
+int breach_checkpoint_memory_create(breach_ctx *ctx, const char *name,
+                                    size_t reserve, breach_checkpoint **out)
+{
+  *out = NULL;
+  breach_checkpoint *cp = checkpoint_new(ctx, name && *name ? name : "memory");
+  if (!cp) return BREACH_ERR_NOMEM;
+  cp->memory = true;
+  cp->cap = mem_pad(reserve > 0 ? reserve : MEM_ALIGN);
+  cp->arena = breach_calloc(ctx, cp->cap, 1);
+  if (!cp->arena) {
+    checkpoint_free(cp);
+    return BREACH_ERR_NOMEM;
+  }
+  *out = cp;
+  return BREACH_OK;
+}
+
+void breach_checkpoint_memory_clear(breach_checkpoint *cp)
+{
+  cp->used = 0;
+  cp->prefix[0] = '\0';
+}
+
+const void *breach_checkpoint_memory_image(const breach_checkpoint *cp,
+                                           size_t *bytes)
+{
+  *bytes = cp->used;
+  return cp->arena;
+}
+
+/* Room for `more` bytes after the used part; doubles the arena. */
+static int mem_reserve(breach_checkpoint *cp, size_t more)
+{
+  if (cp->used + more <= cp->cap) return BREACH_OK;
+  size_t cap = cp->cap;
+  while (cap < cp->used + more) cap *= 2;
+  unsigned char *a = breach_realloc(cp->ctx, cp->arena, cap, 1);
+  if (!a) return BREACH_ERR_NOMEM;
+  cp->arena = a;
+  cp->cap = cap;
+  return BREACH_OK;
+}
+
+int breach_checkpoint_memory_set_image(breach_checkpoint *cp, const void *image,
+                                       size_t bytes)
+{
+  BREACH_CHECK(cp->memory && bytes % MEM_ALIGN == 0, cp->ctx,
+               BREACH_ERR_INPUT, "checkpoint '%s': a snapshot image of %zu "
+               "bytes is corrupt", cp->path, bytes);
+  cp->used = 0;
+  BREACH_CALL(mem_reserve(cp, bytes));
+  if (bytes) memcpy(cp->arena, image, bytes);
+  /* walk the records once: a corrupt image is refused here, not at get */
+  size_t at = 0;
+  while (at < bytes) {
+    struct mem_header h;
+    bool ok = bytes - at >= sizeof h;
+    if (ok) memcpy(&h, cp->arena + at, sizeof h);
+    ok = ok && h.key_bytes > 0 && h.key_bytes <= CHECKPOINT_KEY_MAX + 1 &&
+         mem_pad(h.key_bytes) + mem_pad(h.data_bytes) <= bytes - at - sizeof h;
+    BREACH_CHECK(ok, cp->ctx, BREACH_ERR_INPUT, "checkpoint '%s': a snapshot "
+                 "image is corrupt at byte %zu", cp->path, at);
+    at += sizeof h + mem_pad(h.key_bytes) + mem_pad(h.data_bytes);
+  }
+  cp->used = bytes;
+  return BREACH_OK;
+}
+
+static int mem_put(breach_checkpoint *cp, const char *key, const void *data,
+                   size_t bytes)
+{
+  char path[CHECKPOINT_KEY_MAX + 16];
+  BREACH_CALL(blob_path(cp, key, path, sizeof path));
+  BREACH_CHECK(data || bytes == 0, cp->ctx, BREACH_ERR_ARG,
+               "checkpoint '%s': entry '%s' has no data", cp->path, path + 6);
+  const char *name = path + 6;
+  struct mem_header h = {strlen(name) + 1, bytes};
+  BREACH_CALL(mem_reserve(cp, sizeof h + mem_pad(h.key_bytes) +
+                                  mem_pad(bytes)));
+  unsigned char *p = cp->arena + cp->used;
+  memcpy(p, &h, sizeof h);
+  p += sizeof h;
+  memset(p, 0, mem_pad(h.key_bytes));
+  memcpy(p, name, h.key_bytes);
+  p += mem_pad(h.key_bytes);
+  if (bytes) memcpy(p, data, bytes);
+  memset(p + bytes, 0, mem_pad(bytes) - bytes);
+  cp->used += sizeof h + mem_pad(h.key_bytes) + mem_pad(bytes);
+  return BREACH_OK;
+}
+
+/* The data of entry `name` (prefix included) and its size, or NULL. */
+static const unsigned char *mem_find(const breach_checkpoint *cp,
+                                     const char *name, size_t *bytes)
+{
+  size_t at = 0;
+  while (at < cp->used) {
+    struct mem_header h;
+    memcpy(&h, cp->arena + at, sizeof h);
+    const char *key = (const char *)(cp->arena + at + sizeof h);
+    const unsigned char *data = cp->arena + at + sizeof h + mem_pad(h.key_bytes);
+    if (strcmp(key, name) == 0) {
+      *bytes = h.data_bytes;
+      return data;
+    }
+    at += sizeof h + mem_pad(h.key_bytes) + mem_pad(h.data_bytes);
+  }
+  return NULL;
+}
+
+static int mem_get(breach_checkpoint *cp, const char *key, void *data,
+                   size_t *bytes)
+{
+  char path[CHECKPOINT_KEY_MAX + 16];
+  BREACH_CALL(blob_path(cp, key, path, sizeof path));
+  size_t n = 0;
+  const unsigned char *p = mem_find(cp, path + 6, &n);
+  BREACH_CHECK(p, cp->ctx, BREACH_ERR_INPUT, "checkpoint '%s' has no entry "
+               "'%s'", cp->path, path + 6);
+  if (n > *bytes) {
+    size_t cap = *bytes;
+    *bytes = n;
+    return BREACH_ERROR(cp->ctx, BREACH_ERR_INPUT, "checkpoint '%s': entry "
+                        "'%s' holds %zu bytes, more than the %zu expected",
+                        cp->path, path + 6, n, cap);
+  }
+  if (n) memcpy(data, p, n);
+  *bytes = n;
+  return BREACH_OK;
+}
+
+#define MEM_PARTICLES_KEY "fields/particle_count"
+
+static int mem_save_fields(breach_checkpoint *cp, breach_fields *fs)
+{
+  BREACH_CHECK(breach_fields_allocated(fs), cp->ctx, BREACH_ERR_INTERNAL,
+               "checkpoint '%s': fields are not allocated", cp->path);
+  char saved_prefix[sizeof cp->prefix];
+  memcpy(saved_prefix, cp->prefix, sizeof saved_prefix);
+  cp->prefix[0] = '\0';
+  breach_idx np = breach_fields_particle_count(fs);
+  int rc = mem_put(cp, MEM_PARTICLES_KEY, &np, sizeof np);
+  for (size_t i = 0; !rc && i < breach_fields_count(fs); i++) {
+    breach_field *f = breach_fields_at(fs, i);
+    size_t n = (size_t)breach_field_count(f) * (size_t)breach_field_ncomp(f);
+    for (int k = 0; !rc && k <= breach_field_history(f); k++) {
+      char key[CHECKPOINT_KEY_MAX];
+      snprintf(key, sizeof key, "fields/%s/%d", breach_field_name(f), k);
+      rc = mem_put(cp, key, breach_field_data(f, k), n * sizeof(double));
+    }
+  }
+  memcpy(cp->prefix, saved_prefix, sizeof saved_prefix);
+  return rc;
+}
+
+static int mem_load_fields(breach_checkpoint *cp, breach_fields *fs)
+{
+  size_t bytes = 0;
+  const unsigned char *p = mem_find(cp, MEM_PARTICLES_KEY, &bytes);
+  breach_idx np = 0;
+  BREACH_CHECK(p && bytes == sizeof np, cp->ctx, BREACH_ERR_INPUT,
+               "checkpoint '%s' holds no fields", cp->path);
+  memcpy(&np, p, sizeof np);
+  /* the capacity never shrinks, so this does not allocate when the count
+   * goes back */
+  BREACH_CALL(breach_fields_resize_particles(fs, np));
+  for (size_t i = 0; i < breach_fields_count(fs); i++) {
+    breach_field *f = breach_fields_at(fs, i);
+    size_t n = (size_t)breach_field_count(f) * (size_t)breach_field_ncomp(f);
+    for (int k = 0; k <= breach_field_history(f); k++) {
+      char key[CHECKPOINT_KEY_MAX];
+      snprintf(key, sizeof key, "fields/%s/%d", breach_field_name(f), k);
+      p = mem_find(cp, key, &bytes);
+      BREACH_CHECK(p && bytes == n * sizeof(double), cp->ctx,
+                   BREACH_ERR_INPUT, "checkpoint '%s' does not match the "
+                   "fields: '%s' is missing or has another size", cp->path,
+                   key);
+      if (n) memcpy(breach_field_data(f, k), p, bytes);
+    }
+  }
+  return BREACH_OK;
 }

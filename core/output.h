@@ -36,6 +36,20 @@ int breach_checkpoint_open(breach_ctx *ctx, const char *path,
 void breach_checkpoint_set_prefix(breach_checkpoint *cp, const char *prefix);
 int breach_checkpoint_save_fields(breach_checkpoint *cp, breach_fields *f);
 int breach_checkpoint_load_fields(breach_checkpoint *cp, breach_fields *f);
+/* An in-memory checkpoint named `name` in messages, with `reserve` bytes
+ * allocated up front (see checkpoint.c): put, get, save_fields and
+ * load_fields work on it as on a file, close frees it.  Clear forgets every
+ * entry and keeps the memory, to write it anew. */
+int breach_checkpoint_memory_create(breach_ctx *ctx, const char *name,
+                                    size_t reserve, breach_checkpoint **cp);
+void breach_checkpoint_memory_clear(breach_checkpoint *cp);
+/* Its whole content as bytes (borrowed; valid until the next put), to be
+ * stored as one entry of a file checkpoint, and back: set_image replaces
+ * the content with a copy of such bytes, checking their structure. */
+const void *breach_checkpoint_memory_image(const breach_checkpoint *cp,
+                                           size_t *bytes);
+int breach_checkpoint_memory_set_image(breach_checkpoint *cp, const void *image,
+                                       size_t bytes);
 /* Finish (rename into place when writing) and free.  After a failed write
  * the temporary file is removed and the earlier error's code returned. */
 int breach_checkpoint_close(breach_checkpoint **cp);
