@@ -33,7 +33,7 @@
 
 static const char *const top_keys[] = {
   "breach", "title", "description", "plugins", "mesh", "time", "modules",
-  "transfers", "output", "checkpoint", "physics", NULL};
+  "transfers", "output", "checkpoint", "physics", "coupling", NULL};
 
 static const struct breach_param time_schema[] = {
   {"start", BREACH_PARAM_DOUBLE, "s", "0", 0, 0, 0, NULL, 0,
@@ -67,6 +67,59 @@ static const struct breach_param checkpoint_schema[] = {
    "wall-clock time between checkpoints (0: none)"},
   {"file", BREACH_PARAM_STRING, NULL, "checkpoint.h5", 0, 0, 0, NULL, 0,
    "checkpoint file name inside the output directory"},
+  BREACH_PARAM_END,
+};
+
+static const struct breach_param coupling_schema[] = {
+  {"iterations", BREACH_PARAM_INT, NULL, "1", 1, 10000, 0, NULL, 0,
+   "most sweeps of the modules and transfers within one step (1: no "
+   "iterations, the explicit staggered coupling)"},
+  {"tolerance", BREACH_PARAM_DOUBLE, "1", "1e-6", 0, 1,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "relative change of the transfer-written fields between two sweeps "
+   "(2-norm of the change over 2-norm of the new value) that ends the "
+   "iterations"},
+  {"relaxation", BREACH_PARAM_CHOICE, NULL, "aitken", 0, 0, 0,
+   "aitken|constant|none", 0,
+   "how the next iterate is formed from the last sweep: Aitken's dynamic "
+   "factor, the constant omega, or the sweep's output as it is"},
+  {"omega", BREACH_PARAM_DOUBLE, "1", "0.5", 0, 1, BREACH_PARAM_MIN_EXCLUSIVE,
+   NULL, 0, "relaxation factor: the constant one, or Aitken's first of each "
+   "step (0.5: halves the first correction, safe for a strongly coupled "
+   "pair)"},
+  BREACH_PARAM_END,
+};
+
+/* `subcycle: {policy: motion, ...}`: the thesis' rule (appendix B: the
+ * rockfill is advanced every 100 water steps until it moves, then every
+ * 10). */
+static const struct breach_param subcycle_motion_schema[] = {
+  {"policy", BREACH_PARAM_CHOICE, NULL, NULL, 0, 0, 0, "motion|adaptive", 0,
+   "how the cycle length is chosen"},
+  {"rest", BREACH_PARAM_INT, NULL, "100", 1, 1000000, 0, NULL, 0,
+   "steps per cycle while the module's material is at rest (100 as in the "
+   "thesis)"},
+  {"moving", BREACH_PARAM_INT, NULL, "10", 1, 1000000, 0, NULL, 0,
+   "steps per cycle while it moves (10 as in the thesis)"},
+  {"speed", BREACH_PARAM_DOUBLE, "m/s", "1e-3", 0, INFINITY,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "largest speed of the material (the module's motion) above which it "
+   "counts as moving"},
+  BREACH_PARAM_END,
+};
+
+/* `subcycle: {policy: adaptive, ...}`. */
+static const struct breach_param subcycle_adaptive_schema[] = {
+  {"policy", BREACH_PARAM_CHOICE, NULL, NULL, 0, 0, 0, "motion|adaptive", 0,
+   "how the cycle length is chosen"},
+  {"fraction", BREACH_PARAM_DOUBLE, "1", "0.5", 0, 1,
+   BREACH_PARAM_MIN_EXCLUSIVE, NULL, 0,
+   "largest distance the material may travel in one cycle, over the "
+   "smallest element height: the other modules see its geometry frozen "
+   "for the cycle, so it should move less than a cell (0.5, a CFL-like "
+   "margin)"},
+  {"max", BREACH_PARAM_INT, NULL, "0", 0, 1000000, 0, NULL, 0,
+   "largest cycle (0: time.max_subcycle)"},
   BREACH_PARAM_END,
 };
 
@@ -279,6 +332,43 @@ static int read_entry(breach_run *run, const breach_snode *node,
   return breach_instance_create_from(ctx, plugin, params, *name, inst);
 }
 
+/* `subcycle: {policy: ...}` of a module entry. */
+static int read_subcycle_policy(breach_run *run, struct run_module *mod,
+                                const breach_snode *sub)
+{
+  breach_ctx *ctx = run->ctx;
+  const breach_snode *policy = breach_snode_get(sub, "policy");
+  BREACH_CHECK(policy && breach_snode_text(policy), ctx, BREACH_ERR_INPUT,
+               "%s: a subcycle map needs 'policy: motion' or 'policy: "
+               "adaptive'", breach_snode_where(sub));
+  bool adaptive = strcmp(breach_snode_text(policy), "adaptive") == 0;
+  char owner[128];
+  snprintf(owner, sizeof owner, "subcycle of module '%s'", mod->name);
+  BREACH_CALL(breach_params_create(ctx, adaptive ? subcycle_adaptive_schema
+                                                 : subcycle_motion_schema,
+                                   sub, owner, NULL, NULL,
+                                   &mod->subcycle_params));
+  const breach_params *p = mod->subcycle_params;
+  mod->subcycle = 0;
+  if (adaptive) {
+    mod->policy = RUN_SUBCYCLE_ADAPTIVE;
+    mod->fraction = breach_param_double(p, "fraction");
+    long max = breach_param_int(p, "max");
+    mod->k_max = max > 0 ? (int)max : run->max_subcycle;
+  } else {
+    mod->policy = RUN_SUBCYCLE_MOTION;
+    mod->rest = (int)breach_param_int(p, "rest");
+    mod->moving = (int)breach_param_int(p, "moving");
+    mod->speed = breach_param_double(p, "speed");
+  }
+  BREACH_CHECK(BREACH_HAS(mod->m, motion), ctx, BREACH_ERR_INPUT,
+               "%s: subcycle policy '%s' follows the module's motion, and "
+               "module '%s' (plugin %s) does not report one",
+               breach_snode_where(policy), breach_snode_text(policy),
+               mod->name, mod->inst->plugin->name);
+  return BREACH_OK;
+}
+
 static int create_modules(breach_run *run, const breach_snode *node)
 {
   breach_ctx *ctx = run->ctx;
@@ -303,16 +393,21 @@ static int create_modules(breach_run *run, const breach_snode *node)
     mod->m = inst->plugin->methods;
     mod->subcycle = 1;
     const breach_snode *sub = breach_snode_get(entry, "subcycle");
-    if (sub) {
+    if (sub && breach_snode_kind(sub) == BREACH_SNODE_MAP) {
+      BREACH_CALL(read_subcycle_policy(run, mod, sub));
+    } else if (sub) {
       const char *text = breach_snode_text(sub);
       long k = 0;
       if (text && strcmp(text, "auto") == 0) {
         mod->subcycle = 0;
+        mod->policy = RUN_SUBCYCLE_AUTO;
+        mod->k_max = run->max_subcycle;
       } else {
         BREACH_CALL(breach_snode_int(ctx, sub, &k));
         BREACH_CHECK(k >= 1 && k <= run->max_subcycle, ctx, BREACH_ERR_INPUT,
-                     "%s: subcycle is 'auto' or a step count in [1, %d], got "
-                     "%ld", breach_snode_where(sub), run->max_subcycle, k);
+                     "%s: subcycle is 'auto', a step count in [1, %d] or a "
+                     "policy {policy: motion|adaptive, ...}, got %ld",
+                     breach_snode_where(sub), run->max_subcycle, k);
         mod->subcycle = (int)k;
       }
     }
@@ -323,6 +418,58 @@ static int create_modules(breach_run *run, const breach_snode *node)
     fill_env(run, &mod->env, mod->name, inst->params, entry);
     BREACH_CALL(breach_instance_init(inst, &mod->env));
   }
+  return BREACH_OK;
+}
+
+/* Initialise a transfer and note whether it writes a field no module
+ * writes: such fields are a coupling's iterate.  Modules are initialised
+ * before transfers, so a field that gains WRITE (or appears with it) in
+ * this transfer's init is written by it. */
+static int note_transfer_writes(breach_run *run, struct run_transfer *tr)
+{
+  breach_ctx *ctx = run->ctx;
+  struct run_coupling *c = &run->coupling;
+  size_t n_before = breach_fields_count(run->fields);
+  unsigned *access = breach_ctx_scratch(ctx, 0, (n_before + 1) * sizeof *access);
+  if (!access) return BREACH_ERR_NOMEM;
+  for (size_t f = 0; f < n_before; f++)
+    access[f] = breach_field_access(breach_fields_at(run->fields, f));
+  BREACH_CALL(breach_instance_init(tr->inst, &tr->env));
+  for (size_t f = 0; f < breach_fields_count(run->fields); f++) {
+    breach_field *field = breach_fields_at(run->fields, f);
+    unsigned now = breach_field_access(field);
+    unsigned before = f < n_before ? access[f] : 0;
+    if (!(now & BREACH_FIELD_WRITE) || (before & BREACH_FIELD_WRITE)) continue;
+    breach_field **list = breach_realloc(ctx, c->fields, c->n_fields + 1,
+                                         sizeof *list);
+    if (!list) return BREACH_ERR_NOMEM;
+    c->fields = list;
+    c->fields[c->n_fields++] = field;
+    if (!tr->writes) {
+      size_t old = c->transfers ? strlen(c->transfers) : 0;
+      char *names = breach_realloc(ctx, c->transfers, old + strlen(tr->name) + 3, 1);
+      if (!names) return BREACH_ERR_NOMEM;
+      snprintf(names + old, strlen(tr->name) + 3, "%s%s", old ? ", " : "",
+               tr->name);
+      c->transfers = names;
+    }
+    tr->writes = true;
+  }
+  return BREACH_OK;
+}
+
+static int read_coupling(breach_run *run, const breach_snode *node)
+{
+  struct run_coupling *c = &run->coupling;
+  BREACH_CALL(breach_params_create(run->ctx, coupling_schema, node, "coupling",
+                                   NULL, NULL, &c->params));
+  c->iterations = breach_param_int(c->params, "iterations");
+  c->tolerance = breach_param_double(c->params, "tolerance");
+  const char *relax = breach_param_string(c->params, "relaxation");
+  c->relaxation = strcmp(relax, "aitken") == 0     ? RUN_RELAX_AITKEN
+                  : strcmp(relax, "constant") == 0 ? RUN_RELAX_CONSTANT
+                                                   : RUN_RELAX_NONE;
+  c->omega = breach_param_double(c->params, "omega");
   return BREACH_OK;
 }
 
@@ -372,7 +519,7 @@ static int create_transfers(breach_run *run, const breach_snode *node)
     snprintf(timer, sizeof timer, "transfer/%s", tr->name);
     tr->timer = breach_timer_get(ctx, timer);
     fill_env(run, &tr->env, tr->name, inst->params, entry);
-    BREACH_CALL(breach_instance_init(inst, &tr->env));
+    BREACH_CALL(note_transfer_writes(run, tr));
   }
   return BREACH_OK;
 }
@@ -480,6 +627,7 @@ static int open_run(breach_run *run, const char *scene_path,
   BREACH_CALL(read_time(run, breach_snode_get(root, "time")));
   BREACH_CALL(read_output_times(run, output));
   BREACH_CALL(read_checkpoint(run, breach_snode_get(root, "checkpoint")));
+  BREACH_CALL(read_coupling(run, breach_snode_get(root, "coupling")));
 
   const breach_snode *mesh = breach_snode_get(root, "mesh");
   BREACH_CHECK(mesh, ctx, BREACH_ERR_INPUT, "%s: the scene has no 'mesh' "
@@ -529,6 +677,7 @@ static int open_run(breach_run *run, const char *scene_path,
   if (!rc && !o->check_only)
     rc = breach_report_copy_scene(ctx, scene_path, dir);
   if (!rc) rc = init_modules(run);
+  if (!rc) rc = breach_run_prepare(run);
   if (!rc) rc = breach_scene_check_unused(ctx, run->scene);
   if (o->check_only) {
     breach_output_destroy(&run->out);
@@ -583,8 +732,10 @@ void breach_run_destroy(breach_run **prun)
     free(tr->name);
   }
   free(run->transfers);
+  breach_run_release(run);
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
+    breach_params_destroy(&mod->subcycle_params, NULL);
     breach_instance_destroy(&mod->inst);
     free(mod->name);
   }
@@ -610,6 +761,10 @@ const struct breach_param *breach_run_time_schema(void) { return time_schema; }
 const struct breach_param *breach_run_checkpoint_schema(void)
 {
   return checkpoint_schema;
+}
+const struct breach_param *breach_run_coupling_schema(void)
+{
+  return coupling_schema;
 }
 
 double breach_run_time(const breach_run *run) { return run->clock.t; }

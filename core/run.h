@@ -11,13 +11,35 @@
 #include "physics.h"
 #include "scene.h"
 
+/* How a module's cycle length k is chosen (scene key `subcycle`). */
+enum run_subcycle_policy {
+  RUN_SUBCYCLE_FIXED = 0,    /* an integer: k = subcycle */
+  RUN_SUBCYCLE_AUTO = 1,     /* `auto`: k from the module's stable step */
+  RUN_SUBCYCLE_MOTION = 2,   /* k = rest, or moving while motion > speed */
+  RUN_SUBCYCLE_ADAPTIVE = 3, /* stable step and a displacement bound */
+};
+
 struct run_module {
   char *name;
   struct breach_instance *inst;
   const struct breach_module_methods *m;
   struct breach_env env;
-  int subcycle;          /* advance every k scheduler steps; 0: automatic */
+  int subcycle;          /* advance every k scheduler steps; 0: chosen by
+                            the policy at each cycle start */
+  enum run_subcycle_policy policy;
+  int rest, moving;      /* MOTION: k at rest and while moving */
+  double speed;          /* [m/s] MOTION: speed above which it moves */
+  double fraction;       /* [1] ADAPTIVE: largest displacement per cycle
+                            over the smallest element height */
+  int k_max;             /* AUTO, ADAPTIVE: largest k */
+  breach_params *subcycle_params;
   breach_timer *timer;
+  /* snapshot of the whole run at the start of the module's cycle, for
+   * undoing the cycle when the module rejects it (sub-cycled modules only,
+   * NULL otherwise); kept in checkpoints */
+  breach_checkpoint *mark;
+  double mark_t;         /* [s] scheduler time of the snapshot */
+  long mark_steps;       /* accepted steps then; -1: no snapshot yet */
   /* scheduler state, saved in checkpoints */
   int k;                 /* steps in the current cycle */
   long since;            /* scheduler steps since the last advance */
@@ -32,6 +54,8 @@ struct run_transfer {
   struct breach_env env;
   int after;             /* index of the module it follows */
   breach_timer *timer;
+  bool writes;           /* writes a field no module writes (a coupling
+                            iterate, see the coupling section) */
   bool applied;          /* applied in the step being attempted */
 };
 
@@ -45,6 +69,39 @@ struct run_clock {
   long out_every_k;      /* output.every intervals written */
   long out_times_k;      /* entries of output.times written */
   long ckpt_k;           /* checkpoint.every intervals written */
+  /* undoing sub-cycles: while a rejected cycle is redone, every step is at
+   * most dt_cap; cleared when the cycle's module is accepted */
+  double dt_cap;         /* [s] 0: no cap */
+  int cap_owner;         /* module whose cycle is being redone, -1: none */
+  long cycle_tries;      /* rejections of that cycle so far */
+  long cycles_undone;    /* cycles undone in total */
+  /* coupling iterations */
+  long coupled_steps;    /* accepted steps that iterated */
+  long iterations;       /* sweeps of those steps, in total */
+  long iterations_max;   /* most sweeps of one step */
+  double residual_last;  /* [1] residual of the last accepted step */
+  double residual_max;   /* [1] largest converged residual */
+};
+
+/* The coupling section: fixed-point iterations within a step. */
+enum run_relaxation {
+  RUN_RELAX_NONE = 0,
+  RUN_RELAX_CONSTANT = 1,
+  RUN_RELAX_AITKEN = 2,
+};
+
+struct run_coupling {
+  long iterations;           /* most sweeps per step; 1: no iterations */
+  double tolerance;          /* [1] relative residual to reach */
+  enum run_relaxation relaxation;
+  double omega;              /* [1] constant factor, or Aitken's first */
+  breach_params *params;
+  breach_field **fields;     /* written by transfers: the iterate */
+  size_t n_fields;
+  size_t n_values;           /* values over all of them */
+  double *x, *r, *r_prev;    /* iterate, residual, last residual */
+  char *transfers;           /* "t1, t2" for messages */
+  breach_checkpoint *start;  /* the step's start, restored per sweep */
 };
 
 struct breach_run {
@@ -83,6 +140,9 @@ struct breach_run {
   char *ckpt_path;
   breach_params *ckpt_params;
 
+  struct run_coupling coupling;
+  double h_min;              /* [m] smallest element height of the mesh */
+
   struct run_clock clock;
   double wall_start, wall_last_ckpt, wall_last_progress;
   long steps_at_start;
@@ -95,6 +155,14 @@ int breach_run_checkpoint(breach_run *run, const char *path);
 /* The kernel's own scene sections, for the scene reference. */
 const struct breach_param *breach_run_time_schema(void);
 const struct breach_param *breach_run_checkpoint_schema(void);
+const struct breach_param *breach_run_coupling_schema(void);
+
+/* Scheduler set-up once the fields exist (core/scheduler.c): the modules'
+ * cycle snapshots and the coupling buffers, allocated here so that the
+ * time loop allocates nothing. */
+int breach_run_prepare(breach_run *run);
+/* Frees what breach_run_prepare allocated. */
+void breach_run_release(breach_run *run);
 
 /* Simulated time at which a checkpoint was written. */
 int breach_run_checkpoint_time(breach_ctx *ctx, const char *path, double *t);

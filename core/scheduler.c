@@ -1,12 +1,62 @@
 /* The scheduler: advances the modules of a run in time.
  *
- * Each step: the step size is the smallest of dt_max, growth x the last
- * step, every module's stable step (divided by its sub-cycle count), and
- * the time left to the next output, checkpoint or end time.  The modules
- * advance in the scene's order, each followed by its transfers.  A module
- * that rejects the step (BREACH_RETRY), or a non-finite value in a field
- * it writes, rolls every module and field back to the step's start and
- * the step is retried `reduction` times smaller, up to max_retries times.
+ * A step.  Its size is the smallest of dt_max, growth x the last step,
+ * every module's stable step (a sub-cycled module's over the steps left in
+ * its cycle), the cap of a cycle being redone (below) and the time left to
+ * the next output, checkpoint or end time.  The modules advance in the
+ * scene's order, each followed by its transfers.  A module that rejects the
+ * step (BREACH_RETRY), or a non-finite value in a field written when it
+ * advanced, rolls every module and field back to the step's start (the
+ * fields' one-step rollback) and the step is retried `reduction` times
+ * smaller, up to max_retries times.
+ *
+ * Sub-cycling.  A module with a cycle of k steps advances once every k
+ * scheduler steps, over the time accumulated since it last advanced.  k is
+ * fixed (`subcycle: 4`) or chosen at the start of each cycle by a policy:
+ * `auto` (as many steps as the module's stable step holds), `motion` (k =
+ * rest while the module's motion() is at most `speed`, else moving: the
+ * thesis' rockfill rule) or `adaptive` (the stable-step count, limited so
+ * that the material travels at most `fraction` of the smallest element
+ * height in one cycle).  A cycle also ends at every output, checkpoint and
+ * the end time, so that what is written is a consistent state and no undo
+ * ever crosses a write.
+ *
+ * Undoing a cycle.  At the start of each of its cycles a sub-cycled module
+ * takes a snapshot of the whole run (every field with all its slots and
+ * the particle count, the clock, every module's and transfer's cycle state
+ * and their save()) into an in-memory checkpoint allocated at set-up.  When
+ * the module rejects its advance at the cycle's end (or a non-finite value
+ * appears then), the fast modules' steps since the cycle's start were
+ * taken on a state the slow module cannot follow: the run goes back to the
+ * snapshot (load() of every module and transfer, every field), and the
+ * cycle is redone with every step capped at `reduction` times the failed
+ * cycle's mean step, the same number of steps; the fast modules redo their
+ * steps.  The cap holds until the module's next accepted advance; a cycle
+ * rejected max_retries times, or whose cap falls below dt_min, stops the
+ * run.  Counters of work done (rejections, undone cycles, coupling sweeps)
+ * are not rewound.  With several sub-cycled modules, a snapshot newer than
+ * the time gone back to is taken anew there.
+ *
+ * Coupling iterations (scene section `coupling`, iterations > 1).  The
+ * iterate is every field a transfer writes and no module writes.  After
+ * the step's start is saved (fields, modules' and transfers' save) the step
+ * is swept: modules and transfers as above.  The residual is the 2-norm of
+ * (new - old) over the 2-norm of new, over all iterate values (the
+ * absolute norm when new is zero).  Below the tolerance the sweep's state
+ * is kept.  Otherwise the next iterate is old + omega (new - old), omega
+ * being 1 (none), the constant, or Aitken's dynamic factor (Irons and
+ * Tuck; Kuettler and Wall 2008): omega_k = -omega_(k-1) r_(k-1).(r_k -
+ * r_(k-1)) / |r_k - r_(k-1)|^2, starting from `omega` at each step; the
+ * modules and transfers are restored to the step's start, the iterate is
+ * written into its fields and the step is swept again.  A step that does
+ * not converge in `iterations` sweeps is rejected like any step
+ * (BREACH_RETRY: a smaller step often couples more weakly); the run stops
+ * with the residual reached, the tolerance and the transfers once the
+ * retries or dt_min are exhausted.
+ *
+ * Nothing is allocated in the time loop: snapshots, iterate buffers and
+ * field backups are sized at set-up (a snapshot's arena grows only when the
+ * particle count outgrows it, like the fields themselves).
  */
 #include "run.h"
 
@@ -19,6 +69,7 @@
 #include "fields.h"
 #include "output.h"
 #include "plot.h"
+#include "scene.h"
 
 /* Times closer than this fraction of the current step are the same time:
  * a step that would stop this close short of an output time goes to it. */
@@ -47,6 +98,53 @@ static double next_checkpoint_time(const breach_run *run)
   return run->t_start + (double)(run->clock.ckpt_k + 1) * run->ckpt_every;
 }
 
+/* [m/s] the module's motion at the end of its last accepted step. */
+static int module_motion(breach_run *run, struct run_module *mod, double *speed)
+{
+  *speed = 0;
+  int rc = mod->m->motion(mod->inst->state, speed);
+  if (rc) {
+    if (!breach_error_code(run->ctx))
+      BREACH_ERROR(run->ctx, rc, "module '%s': motion failed", mod->name);
+    return rc < 0 ? rc : BREACH_ERR_PLUGIN;
+  }
+  BREACH_CHECK(*speed >= 0 && isfinite(*speed), run->ctx, BREACH_ERR_PLUGIN,
+               "module '%s' reported a motion of %g m/s at t = %g s",
+               mod->name, *speed, run->clock.t);
+  return BREACH_OK;
+}
+
+/* The cycle length of a policy-driven module at the start of its cycle.
+ * d: its own stable step [s]; dt_fast: the step of the other modules [s]. */
+static int choose_cycle(breach_run *run, struct run_module *mod, double d,
+                        double dt_fast)
+{
+  double k = 1, speed = 0;
+  switch (mod->policy) {
+  case RUN_SUBCYCLE_FIXED:
+    return BREACH_OK;
+  case RUN_SUBCYCLE_AUTO:
+    /* as many fast steps as the module's own stable step holds */
+    if (!BREACH_HAS(mod->m, stable_dt)) return BREACH_OK;
+    k = isfinite(d) ? floor(d / dt_fast) : mod->k_max;
+    break;
+  case RUN_SUBCYCLE_MOTION:
+    BREACH_CALL(module_motion(run, mod, &speed));
+    k = speed > mod->speed ? mod->moving : mod->rest;
+    break;
+  case RUN_SUBCYCLE_ADAPTIVE:
+    BREACH_CALL(module_motion(run, mod, &speed));
+    k = isfinite(d) ? floor(d / dt_fast) : mod->k_max;
+    /* k dt speed <= fraction h_min: the others see the material frozen for
+     * the cycle, so it may move only part of a cell */
+    if (speed > 0) k = fmin(k, floor(mod->fraction * run->h_min / (speed * dt_fast)));
+    break;
+  }
+  mod->k = (int)fmax(1.0, fmin(k, (double)(mod->k_max > 0 ? mod->k_max
+                                                         : run->max_subcycle)));
+  return BREACH_OK;
+}
+
 /* Smallest stable step over the modules; sub-cycled modules advance k steps
  * at once, so their limit on one scheduler step is dt / k. */
 static int stable_dt(breach_run *run, double *dt)
@@ -69,21 +167,21 @@ static int stable_dt(breach_run *run, double *dt)
     fast = fmin(fast, d);
   }
   double dt_fast = fmin(fast, *dt);
+  if (run->clock.dt_cap > 0) dt_fast = fmin(dt_fast, run->clock.dt_cap);
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (mod->subcycle == 1 || !BREACH_HAS(mod->m, stable_dt)) continue;
+    if (mod->subcycle == 1) continue;
     double d = INFINITY;
-    BREACH_CALL(mod->m->stable_dt(mod->inst->state, run->clock.t, &d));
-    if (mod->subcycle == 0 && mod->since == 0) {
-      /* automatic sub-cycling: as many fast steps as the module's own
-       * stable step holds, chosen at the start of each of its cycles */
-      double k = isfinite(d) ? floor(d / dt_fast) : run->max_subcycle;
-      mod->k = (int)fmax(1.0, fmin(k, (double)run->max_subcycle));
-    }
+    if (BREACH_HAS(mod->m, stable_dt))
+      BREACH_CALL(mod->m->stable_dt(mod->inst->state, run->clock.t, &d));
+    /* a cycle being redone keeps its length: only its steps shrink */
+    if (mod->subcycle == 0 && mod->since == 0 && run->clock.cap_owner != (int)i)
+      BREACH_CALL(choose_cycle(run, mod, d, dt_fast));
     double left = (double)(mod->k - mod->since);
     fast = fmin(fast, d / left);
   }
   *dt = fmin(*dt, fast);
+  if (run->clock.dt_cap > 0) *dt = fmin(*dt, run->clock.dt_cap);
   return BREACH_OK;
 }
 
@@ -103,9 +201,12 @@ static int report_failure(breach_run *run, int rc, const char *who, double t)
   return rc < 0 ? rc : BREACH_ERR_SOLVER;
 }
 
-/* One attempt at the step [t, t + dt].  Returns 0, BREACH_RETRY (with the
- * reason in `why`) or a fatal code. */
-static int attempt(breach_run *run, double dt, char *why, size_t why_size)
+/* One sweep of the step [t, t + dt]: every module due, each followed by its
+ * transfers.  cycle_end: sub-cycled modules finish their cycle in this
+ * step.  Returns 0, BREACH_RETRY (with the reason in `why` and in *who the
+ * module that rejected, or whose transfer did) or a fatal code. */
+static int sweep(breach_run *run, double dt, bool cycle_end, char *why,
+                 size_t why_size, int *who)
 {
   breach_ctx *ctx = run->ctx;
   const double t_new = run->clock.t + dt;
@@ -113,7 +214,8 @@ static int attempt(breach_run *run, double dt, char *why, size_t why_size)
   for (size_t k = 0; k < run->n_transfers; k++) run->transfers[k].applied = false;
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (mod->since + 1 >= mod->k || t_new >= run->t_end) {
+    *who = (int)i;
+    if (mod->since + 1 >= mod->k || t_new >= run->t_end || cycle_end) {
       breach_timer_start(mod->timer);
       int rc = mod->m->advance(mod->inst->state, mod->t_last, t_new - mod->t_last);
       breach_timer_stop(mod->timer);
@@ -148,7 +250,239 @@ static int attempt(breach_run *run, double dt, char *why, size_t why_size)
       if (rc < 0) return report_failure(run, rc, tr->name, run->clock.t);
     }
   }
+  *who = -1;
   return BREACH_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Run state in a checkpoint (a file, or a snapshot in memory) */
+
+struct module_clock {
+  double t_last;
+  long since;
+  int k;
+  double mark_t;         /* [s] time of the module's cycle snapshot */
+  long mark_steps;       /* accepted steps at that time, -1: none */
+};
+
+/* Clock and module clocks, only with `clock`; then fields, then every
+ * module's and transfer's save(). */
+static int save_state(breach_run *run, breach_checkpoint *cp, bool clock)
+{
+  breach_ctx *ctx = run->ctx;
+  int rc = breach_checkpoint_save_fields(cp, run->fields);
+  if (!rc && clock)
+    rc = breach_checkpoint_put(cp, CLOCK_KEY, &run->clock, sizeof run->clock);
+  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
+  if (!mc) rc = BREACH_ERR_NOMEM;
+  for (size_t i = 0; !rc && clock && i < run->n_modules; i++) {
+    memset(&mc[i], 0, sizeof mc[i]);
+    mc[i].t_last = run->modules[i].t_last;
+    mc[i].since = run->modules[i].since;
+    mc[i].k = run->modules[i].k;
+    mc[i].mark_t = run->modules[i].mark_t;
+    mc[i].mark_steps = run->modules[i].mark_steps;
+  }
+  if (!rc && clock)
+    rc = breach_checkpoint_put(cp, MODULES_KEY, mc, run->n_modules * sizeof *mc);
+  for (size_t i = 0; !rc && i < run->n_modules; i++) {
+    struct run_module *mod = &run->modules[i];
+    if (!BREACH_HAS(mod->m, save)) continue;
+    char prefix[128];
+    snprintf(prefix, sizeof prefix, "module/%s/", mod->name);
+    breach_checkpoint_set_prefix(cp, prefix);
+    rc = mod->m->save(mod->inst->state, cp);
+    breach_checkpoint_set_prefix(cp, "");
+  }
+  for (size_t k = 0; !rc && k < run->n_transfers; k++) {
+    struct run_transfer *tr = &run->transfers[k];
+    if (!BREACH_HAS(tr->m, save)) continue;
+    char prefix[128];
+    snprintf(prefix, sizeof prefix, "transfer/%s/", tr->name);
+    breach_checkpoint_set_prefix(cp, prefix);
+    rc = tr->m->save(tr->inst->state, cp);
+    breach_checkpoint_set_prefix(cp, "");
+  }
+  return rc;
+}
+
+/* The inverse of save_state.  path: the checkpoint's name in messages. */
+static int load_state(breach_run *run, breach_checkpoint *cp, bool clock,
+                      const char *path)
+{
+  breach_ctx *ctx = run->ctx;
+  int rc = breach_checkpoint_load_fields(cp, run->fields);
+  size_t bytes = sizeof run->clock;
+  if (!rc && clock) rc = breach_checkpoint_get(cp, CLOCK_KEY, &run->clock, &bytes);
+  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
+  if (!mc) rc = rc ? rc : BREACH_ERR_NOMEM;
+  bytes = run->n_modules * sizeof *mc;
+  if (!rc && clock) rc = breach_checkpoint_get(cp, MODULES_KEY, mc, &bytes);
+  if (!rc && clock && bytes != run->n_modules * sizeof *mc)
+    rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "checkpoint '%s' holds %zu "
+                      "modules; the scene has %zu", path, bytes / sizeof *mc,
+                      run->n_modules);
+  for (size_t i = 0; !rc && i < run->n_modules; i++) {
+    struct run_module *mod = &run->modules[i];
+    if (clock) {
+      mod->t_last = mc[i].t_last;
+      mod->since = mc[i].since;
+      mod->k = mc[i].k;
+      mod->mark_t = mc[i].mark_t;
+      mod->mark_steps = mc[i].mark_steps;
+    }
+    if (!BREACH_HAS(mod->m, load)) continue;
+    char prefix[128];
+    snprintf(prefix, sizeof prefix, "module/%s/", mod->name);
+    breach_checkpoint_set_prefix(cp, prefix);
+    rc = mod->m->load(mod->inst->state, cp);
+    breach_checkpoint_set_prefix(cp, "");
+  }
+  for (size_t k = 0; !rc && k < run->n_transfers; k++) {
+    struct run_transfer *tr = &run->transfers[k];
+    if (!BREACH_HAS(tr->m, load)) continue;
+    char prefix[128];
+    snprintf(prefix, sizeof prefix, "transfer/%s/", tr->name);
+    breach_checkpoint_set_prefix(cp, prefix);
+    rc = tr->m->load(tr->inst->state, cp);
+    breach_checkpoint_set_prefix(cp, "");
+  }
+  return rc;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Cycle snapshots */
+
+static int take_mark(breach_run *run, struct run_module *mod)
+{
+  breach_checkpoint_memory_clear(mod->mark);
+  mod->mark_t = run->clock.t;
+  mod->mark_steps = run->clock.steps;
+  return save_state(run, mod->mark, true);
+}
+
+/* Back to the start of module i's cycle, after its advance at the end of
+ * the cycle, ending at t_new, was rejected for `why`. */
+static int undo_cycle(breach_run *run, int i, double t_new, const char *why)
+{
+  breach_ctx *ctx = run->ctx;
+  struct run_module *mod = &run->modules[i];
+  const double t0 = mod->mark_t;
+  const long steps = run->clock.steps - mod->mark_steps + 1;
+  const long tries = run->clock.cap_owner == i ? run->clock.cycle_tries + 1 : 1;
+  const double cap = run->reduction * (t_new - t0) / (double)steps;
+  BREACH_CHECK(tries <= run->max_retries, ctx, BREACH_ERR_SOLVER,
+               "cycle of module '%s' from t = %g s rejected %ld times "
+               "(time.max_retries); last reason: %s", mod->name, t0, tries,
+               why);
+  BREACH_CHECK(cap >= run->dt_min, ctx, BREACH_ERR_SOLVER, "cycle of module "
+               "'%s' from t = %g s rejected %ld times: dt = %g s fell below "
+               "time.dt_min = %g s (last reason: %s)", mod->name, t0, tries,
+               cap, run->dt_min, why);
+  /* what counts work done survives the rewind */
+  const struct run_clock now = run->clock;
+  BREACH_CALL(load_state(run, mod->mark, true, "cycle snapshot"));
+  run->clock.rejected = now.rejected;
+  run->clock.cycles_undone = now.cycles_undone + 1;
+  run->clock.coupled_steps = now.coupled_steps;
+  run->clock.iterations = now.iterations;
+  run->clock.iterations_max = now.iterations_max;
+  run->clock.residual_last = now.residual_last;
+  run->clock.residual_max = now.residual_max;
+  run->clock.dt_cap = cap;
+  run->clock.cap_owner = i;
+  run->clock.cycle_tries = tries;
+  for (size_t j = 0; j < run->n_modules; j++) {
+    struct run_module *other = &run->modules[j];
+    if ((int)j != i && other->mark && other->mark_steps > mod->mark_steps)
+      BREACH_CALL(take_mark(run, other));
+  }
+  breach_log(ctx, BREACH_LOG_DEBUG, "scheduler", "t = %g s: cycle of module "
+             "'%s' from t = %g s (%ld steps) rejected (%s); redoing it with "
+             "steps of at most %g s", t_new, mod->name, t0, steps, why, cap);
+  return BREACH_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Coupling iterations */
+
+static void iterate_read(struct run_coupling *c, double *to)
+{
+  size_t at = 0;
+  for (size_t f = 0; f < c->n_fields; f++) {
+    size_t n = (size_t)breach_field_count(c->fields[f]) *
+               (size_t)breach_field_ncomp(c->fields[f]);
+    memcpy(to + at, breach_field_data(c->fields[f], 0), n * sizeof *to);
+    at += n;
+  }
+}
+
+static void iterate_write(struct run_coupling *c, const double *from)
+{
+  size_t at = 0;
+  for (size_t f = 0; f < c->n_fields; f++) {
+    size_t n = (size_t)breach_field_count(c->fields[f]) *
+               (size_t)breach_field_ncomp(c->fields[f]);
+    memcpy(breach_field_data(c->fields[f], 0), from + at, n * sizeof *from);
+    at += n;
+  }
+}
+
+/* One attempt at the step [t, t + dt]: a sweep, or sweeps until the
+ * coupling converges (see the top of the file). */
+static int attempt(breach_run *run, double dt, bool cycle_end, char *why,
+                   size_t why_size, int *who)
+{
+  struct run_coupling *c = &run->coupling;
+  if (c->iterations <= 1) return sweep(run, dt, cycle_end, why, why_size, who);
+  breach_checkpoint_memory_clear(c->start);
+  BREACH_CALL(save_state(run, c->start, false));
+  const size_t n = c->n_values;
+  iterate_read(c, c->x);
+  double omega = c->relaxation == RUN_RELAX_NONE ? 1.0 : c->omega;
+  double residual = INFINITY;
+  for (long it = 1; it <= c->iterations; it++) {
+    if (it > 1) {
+      BREACH_CALL(load_state(run, c->start, false, "step start"));
+      iterate_write(c, c->x);
+    }
+    int rc = sweep(run, dt, cycle_end, why, why_size, who);
+    if (rc) return rc;
+    iterate_read(c, c->r);
+    double rr = 0, nn = 0;
+    for (size_t v = 0; v < n; v++) {
+      nn += c->r[v] * c->r[v];
+      c->r[v] -= c->x[v];
+      rr += c->r[v] * c->r[v];
+    }
+    residual = nn > 0 ? sqrt(rr / nn) : sqrt(rr);
+    run->clock.iterations++;
+    if (residual <= c->tolerance) {
+      run->clock.coupled_steps++;
+      if (it > run->clock.iterations_max) run->clock.iterations_max = it;
+      run->clock.residual_last = residual;
+      run->clock.residual_max = fmax(run->clock.residual_max, residual);
+      return BREACH_OK;
+    }
+    if (c->relaxation == RUN_RELAX_AITKEN && it > 1) {
+      double num = 0, den = 0;
+      for (size_t v = 0; v < n; v++) {
+        double d = c->r[v] - c->r_prev[v];
+        num += c->r_prev[v] * d;
+        den += d * d;
+      }
+      if (den > 0) omega = -omega * num / den;
+    }
+    for (size_t v = 0; v < n; v++) {
+      c->x[v] += omega * c->r[v];
+      c->r_prev[v] = c->r[v];
+    }
+  }
+  *who = -1;
+  snprintf(why, why_size, "coupling did not converge in %ld sweeps at t = %g "
+           "s: residual %.3g > tolerance %g (transfers: %s)", c->iterations,
+           run->clock.t + dt, residual, c->tolerance, c->transfers);
+  return BREACH_RETRY;
 }
 
 static int rollback(breach_run *run)
@@ -173,6 +507,12 @@ static int accept(breach_run *run, double t_new)
 {
   run->clock.t = t_new;
   run->clock.steps++;
+  int owner = run->clock.cap_owner;
+  if (owner >= 0 && run->modules[owner].advanced) {
+    run->clock.dt_cap = 0;
+    run->clock.cap_owner = -1;
+    run->clock.cycle_tries = 0;
+  }
   for (size_t i = 0; i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
     if (mod->advanced) {
@@ -252,6 +592,20 @@ static void report(breach_run *run)
   breach_log(ctx, BREACH_LOG_INFO, "run", "t = %g s after %ld steps (%ld "
              "rejected) in %.3f s wall time", run->clock.t, run->clock.steps,
              run->clock.rejected, wall);
+  if (run->clock.cycles_undone)
+    breach_log(ctx, BREACH_LOG_INFO, "subcycle", "%ld cycles of sub-cycled "
+               "modules undone and redone", run->clock.cycles_undone);
+  if (run->coupling.iterations > 1)
+    breach_log(ctx, BREACH_LOG_INFO, "coupling", "%ld sweeps over %ld steps "
+               "(%.2f per step, at most %ld in one), last residual %.3g, "
+               "largest %.3g (tolerance %g, relaxation %s)",
+               run->clock.iterations, run->clock.coupled_steps,
+               run->clock.coupled_steps
+                   ? (double)run->clock.iterations / (double)run->clock.coupled_steps
+                   : 0.0,
+               run->clock.iterations_max, run->clock.residual_last,
+               run->clock.residual_max, run->coupling.tolerance,
+               breach_param_string(run->coupling.params, "relaxation"));
   for (size_t i = 0; i < run->n_modules; i++)
     if (BREACH_HAS(run->modules[i].m, report))
       run->modules[i].m->report(run->modules[i].inst->state);
@@ -318,6 +672,11 @@ static int step(breach_run *run)
                                      : run->dt_initial;
   BREACH_CALL(stable_dt(run, &dt));
   const double t = run->clock.t;
+  for (size_t i = 0; i < run->n_modules; i++) {
+    struct run_module *mod = &run->modules[i];
+    if (mod->mark && mod->since == 0 && mod->mark_steps != run->clock.steps)
+      BREACH_CALL(take_mark(run, mod));
+  }
   double t_stop = fmin(run->t_end, fmin(next_output_time(run), next_checkpoint_time(run)));
   char why[1024] = "";
   for (long tries = 0;; tries++) {
@@ -329,7 +688,8 @@ static int step(breach_run *run)
     if (t_new >= t_stop - TIME_SNAP_FRACTION * dt) t_new = t_stop;
     double dt_try = t_new - t;
     BREACH_CALL(breach_fields_begin_step(run->fields));
-    int rc = attempt(run, dt_try, why, sizeof why);
+    int who = -1;
+    int rc = attempt(run, dt_try, t_new == t_stop, why, sizeof why, &who);
     if (rc == 0) {
       BREACH_CALL(accept(run, t_new));
       /* a step cut short by an output time does not limit the next one */
@@ -340,6 +700,11 @@ static int step(breach_run *run)
     if (rc < 0) return rc;
     breach_error_clear(ctx);
     run->clock.rejected++;
+    if (who >= 0 && run->modules[who].mark && run->modules[who].advanced) {
+      /* a sub-cycled module rejected its cycle: back to the cycle's start */
+      BREACH_CALL(breach_fields_rollback(run->fields));
+      return undo_cycle(run, who, t_new, why);
+    }
     BREACH_CALL(rollback(run));
     BREACH_CHECK(tries < run->max_retries, ctx, BREACH_ERR_SOLVER,
                  "step from t = %g s rejected %ld times (time.max_retries); "
@@ -395,11 +760,8 @@ int breach_run_execute(breach_run *run)
 /* ------------------------------------------------------------------------ */
 /* Checkpoints */
 
-struct module_clock {
-  double t_last;
-  long since;
-  int k;
-};
+#define MARK_KEY "scheduler/cycle_snapshot/"
+#define MARK_BYTES_KEY "scheduler/cycle_snapshot_bytes/"
 
 int breach_run_checkpoint(breach_run *run, const char *path)
 {
@@ -408,36 +770,25 @@ int breach_run_checkpoint(breach_run *run, const char *path)
   breach_timer *timer = breach_timer_get(ctx, "checkpoint");
   breach_timer_start(timer);
   BREACH_CALL(breach_checkpoint_create(ctx, path, &cp));
-  int rc = breach_checkpoint_save_fields(cp, run->fields);
-  if (!rc) rc = breach_checkpoint_put(cp, CLOCK_KEY, &run->clock, sizeof run->clock);
+  int rc = save_state(run, cp, true);
   if (!rc) rc = breach_checkpoint_put(cp, SCENE_HASH_KEY, &run->scene_hash,
                                       sizeof run->scene_hash);
-  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
-  if (!mc) rc = BREACH_ERR_NOMEM;
-  for (size_t i = 0; !rc && i < run->n_modules; i++) {
-    memset(&mc[i], 0, sizeof mc[i]);
-    mc[i].t_last = run->modules[i].t_last;
-    mc[i].since = run->modules[i].since;
-    mc[i].k = run->modules[i].k;
-  }
-  if (!rc) rc = breach_checkpoint_put(cp, MODULES_KEY, mc, run->n_modules * sizeof *mc);
+  /* a cycle under way can still be undone after a restart */
   for (size_t i = 0; !rc && i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    if (!BREACH_HAS(mod->m, save)) continue;
-    char prefix[128];
-    snprintf(prefix, sizeof prefix, "module/%s/", mod->name);
-    breach_checkpoint_set_prefix(cp, prefix);
-    rc = mod->m->save(mod->inst->state, cp);
-    breach_checkpoint_set_prefix(cp, "");
-  }
-  for (size_t k = 0; !rc && k < run->n_transfers; k++) {
-    struct run_transfer *tr = &run->transfers[k];
-    if (!BREACH_HAS(tr->m, save)) continue;
-    char prefix[128];
-    snprintf(prefix, sizeof prefix, "transfer/%s/", tr->name);
-    breach_checkpoint_set_prefix(cp, prefix);
-    rc = tr->m->save(tr->inst->state, cp);
-    breach_checkpoint_set_prefix(cp, "");
+    if (!mod->mark) continue;
+    char key[192];
+    uint64_t bytes = 0;
+    const void *image = NULL;
+    if (mod->mark_steps >= 0) {
+      size_t n = 0;
+      image = breach_checkpoint_memory_image(mod->mark, &n);
+      bytes = n;
+    }
+    snprintf(key, sizeof key, MARK_BYTES_KEY "%s", mod->name);
+    rc = breach_checkpoint_put(cp, key, &bytes, sizeof bytes);
+    snprintf(key, sizeof key, MARK_KEY "%s", mod->name);
+    if (!rc) rc = breach_checkpoint_put(cp, key, image, (size_t)bytes);
   }
   int rc_close = breach_checkpoint_close(&cp);
   breach_timer_stop(timer);
@@ -453,43 +804,27 @@ int breach_run_restore(breach_run *run, const char *path)
   breach_ctx *ctx = run->ctx;
   breach_checkpoint *cp = NULL;
   BREACH_CALL(breach_checkpoint_open(ctx, path, &cp));
-  int rc = breach_checkpoint_load_fields(cp, run->fields);
-  size_t bytes = sizeof run->clock;
-  if (!rc) rc = breach_checkpoint_get(cp, CLOCK_KEY, &run->clock, &bytes);
+  int rc = load_state(run, cp, true, path);
   uint64_t hash = 0;
-  bytes = sizeof hash;
+  size_t bytes = sizeof hash;
   if (!rc) rc = breach_checkpoint_get(cp, SCENE_HASH_KEY, &hash, &bytes);
   if (!rc && hash != run->scene_hash)
     breach_log(ctx, BREACH_LOG_WARN, "run", "the scene %s changed since the "
                "checkpoint %s was written", run->scene_path, path);
-  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
-  if (!mc) rc = rc ? rc : BREACH_ERR_NOMEM;
-  bytes = run->n_modules * sizeof *mc;
-  if (!rc) rc = breach_checkpoint_get(cp, MODULES_KEY, mc, &bytes);
-  if (!rc && bytes != run->n_modules * sizeof *mc)
-    rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "checkpoint '%s' holds %zu "
-                      "modules; the scene has %zu", path, bytes / sizeof *mc,
-                      run->n_modules);
   for (size_t i = 0; !rc && i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
-    mod->t_last = mc[i].t_last;
-    mod->since = mc[i].since;
-    mod->k = mc[i].k;
-    if (!BREACH_HAS(mod->m, load)) continue;
-    char prefix[128];
-    snprintf(prefix, sizeof prefix, "module/%s/", mod->name);
-    breach_checkpoint_set_prefix(cp, prefix);
-    rc = mod->m->load(mod->inst->state, cp);
-    breach_checkpoint_set_prefix(cp, "");
-  }
-  for (size_t k = 0; !rc && k < run->n_transfers; k++) {
-    struct run_transfer *tr = &run->transfers[k];
-    if (!BREACH_HAS(tr->m, load)) continue;
-    char prefix[128];
-    snprintf(prefix, sizeof prefix, "transfer/%s/", tr->name);
-    breach_checkpoint_set_prefix(cp, prefix);
-    rc = tr->m->load(tr->inst->state, cp);
-    breach_checkpoint_set_prefix(cp, "");
+    if (!mod->mark) continue;
+    char key[192];
+    uint64_t n = 0;
+    bytes = sizeof n;
+    snprintf(key, sizeof key, MARK_BYTES_KEY "%s", mod->name);
+    rc = breach_checkpoint_get(cp, key, &n, &bytes);
+    void *image = rc ? NULL : breach_ctx_scratch(ctx, 1, (size_t)n + 1);
+    if (!rc && !image) rc = BREACH_ERR_NOMEM;
+    bytes = (size_t)n;
+    snprintf(key, sizeof key, MARK_KEY "%s", mod->name);
+    if (!rc) rc = breach_checkpoint_get(cp, key, image, &bytes);
+    if (!rc) rc = breach_checkpoint_memory_set_image(mod->mark, image, bytes);
   }
   int rc_close = breach_checkpoint_close(&cp);
   if (!rc) rc = rc_close;
@@ -497,6 +832,75 @@ int breach_run_restore(breach_run *run, const char *path)
     breach_log(ctx, BREACH_LOG_INFO, "run", "restarted from %s at t = %g s, "
                "step %ld", path, run->clock.t, run->clock.steps);
   return rc;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Set-up */
+
+/* Bytes a snapshot arena starts with besides the fields' own: clocks and
+ * module blobs of a small run fit, larger ones grow it once at set-up. */
+#define MARK_RESERVE_EXTRA 65536
+
+int breach_run_prepare(breach_run *run)
+{
+  breach_ctx *ctx = run->ctx;
+  run->clock.cap_owner = -1;
+  run->h_min = INFINITY;
+  for (breach_idx e = 0; e < run->mesh->n_elems; e++)
+    run->h_min = fmin(run->h_min, run->mesh->elem_hmin[e]);
+  const size_t reserve = breach_fields_bytes(run->fields) + MARK_RESERVE_EXTRA;
+  for (size_t i = 0; i < run->n_modules; i++) {
+    struct run_module *mod = &run->modules[i];
+    mod->mark_steps = -1;
+    mod->mark_t = run->t_start;
+    if (mod->subcycle == 1) continue;
+    char name[160];
+    snprintf(name, sizeof name, "cycle snapshot of module '%s'", mod->name);
+    BREACH_CALL(breach_checkpoint_memory_create(ctx, name, reserve, &mod->mark));
+    /* sizes the arena: the time loop then only reuses it */
+    BREACH_CALL(save_state(run, mod->mark, true));
+    breach_checkpoint_memory_clear(mod->mark);
+  }
+  struct run_coupling *c = &run->coupling;
+  if (c->iterations <= 1) return BREACH_OK;
+  const breach_snode *where = breach_param_node(c->params, "iterations");
+  BREACH_CHECK(c->n_fields > 0, ctx, BREACH_ERR_INPUT, "%s: coupling."
+               "iterations = %ld, but no transfer writes a field no module "
+               "writes: there is nothing to iterate on",
+               breach_snode_where(where), c->iterations);
+  c->n_values = 0;
+  for (size_t f = 0; f < c->n_fields; f++) {
+    BREACH_CHECK(breach_field_loc(c->fields[f]) != BREACH_LOC_PARTICLE, ctx,
+                 BREACH_ERR_INPUT, "%s: coupling iterations work on node and "
+                 "element fields; transfer-written field '%s' is on particles",
+                 breach_snode_where(where), breach_field_name(c->fields[f]));
+    c->n_values += (size_t)breach_field_count(c->fields[f]) *
+                   (size_t)breach_field_ncomp(c->fields[f]);
+  }
+  c->x = breach_calloc(ctx, 3 * c->n_values + 1, sizeof *c->x);
+  if (!c->x) return BREACH_ERR_NOMEM;
+  c->r = c->x + c->n_values;
+  c->r_prev = c->r + c->n_values;
+  BREACH_CALL(breach_checkpoint_memory_create(ctx, "coupling step start",
+                                              reserve, &c->start));
+  BREACH_CALL(save_state(run, c->start, false));
+  breach_checkpoint_memory_clear(c->start);
+  return BREACH_OK;
+}
+
+void breach_run_release(breach_run *run)
+{
+  for (size_t i = 0; i < run->n_modules; i++)
+    breach_checkpoint_close(&run->modules[i].mark);
+  struct run_coupling *c = &run->coupling;
+  breach_checkpoint_close(&c->start);
+  free(c->x);
+  c->x = c->r = c->r_prev = NULL;
+  free(c->fields);
+  c->fields = NULL;
+  free(c->transfers);
+  c->transfers = NULL;
+  breach_params_destroy(&c->params, NULL);
 }
 
 int breach_run_checkpoint_time(breach_ctx *ctx, const char *path, double *t)
