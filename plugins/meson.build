@@ -23,6 +23,7 @@ breach_plugins = {
   'module-pfem2' : [files('structure/pfem2.c', 'structure/pfem2-particles.c',
                           'structure/pfem2-solve.c'), [], true],
   'module-test-decay' : [files('test/decay.c'), [], false],
+  'transfer-test-affine' : [files('test/affine.c'), [], false],
   'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
   'resistance-test-abi' : [files('test/abi-law.c'), [], false],
   'resistance-test-future' : [files('test/future-table.c'), [], false],

@@ -4,7 +4,8 @@
  * u <- u exp(-rate dt), so the state at time t is u0 exp(-rate (t - t0))
  * whatever steps were taken, rejected or retried: any state the scheduler
  * fails to restore shows in the result.  On demand it rejects steps, writes a
- * NaN, or fails, to prove the scheduler's retry and error paths.
+ * NaN, or fails, to prove the scheduler's retry and error paths, and it
+ * reports a motion for the sub-cycling policies that follow one.
  * It is built into the build tree only and never installed.
  */
 #include <breach/plugin.h>
@@ -25,11 +26,18 @@ struct decay {
   double nan_at;          /* [s] the first step crossing it writes a NaN */
   double fail_at;         /* [s] a step crossing it fails fatally */
   bool nan_every_time;    /* write the NaN on every attempt, not only once */
+  double reject_once_at;  /* [s] the first advance crossing it is rejected */
+  double motion_speed;    /* [m/s] motion reported from motion_from on */
+  double motion_from;     /* [s] */
+  double t_accepted;      /* [s] end of the last accepted step */
   const struct breach_instance *law; /* optional resistance law */
   double *law_buf;        /* porosity, diameter, speed, drop per node */
   long advances;          /* attempted advances, kept across checkpoints */
   long accepted;
   bool nan_done;
+  /* Deliberately outside save/load: a snapshot restore must not bring the
+   * injected rejection back, or a retried cycle would fail forever. */
+  bool reject_done;
 };
 
 static const struct breach_param decay_params[] = {
@@ -56,6 +64,14 @@ static const struct breach_param decay_params[] = {
    "write the NaN on every attempt (so retries cannot help)"},
   {"fail_at", BREACH_PARAM_DOUBLE, "s", "inf", 0, 0, 0, NULL, 0,
    "a step that crosses this time fails with a fatal error"},
+  {"reject_once_at", BREACH_PARAM_DOUBLE, "s", "inf", 0, 0, 0, NULL, 0,
+   "the first advance that crosses this time is rejected, once per run "
+   "(a restored snapshot does not bring it back)"},
+  {"motion_speed", BREACH_PARAM_DOUBLE, "m/s", "0", 0, INFINITY, 0, NULL, 0,
+   "speed motion() reports once an accepted step ended at motion_from or "
+   "later (0 before)"},
+  {"motion_from", BREACH_PARAM_DOUBLE, "s", "0", 0, 0, 0, NULL, 0,
+   "time from which motion() reports motion_speed"},
   BREACH_PARAM_END,
 };
 
@@ -79,6 +95,9 @@ static int decay_init(void *state, const struct breach_env *env)
   d->nan_at = breach_param_double(env->params, "nan_at");
   d->nan_every_time = breach_param_bool(env->params, "nan_every_time");
   d->fail_at = breach_param_double(env->params, "fail_at");
+  d->reject_once_at = breach_param_double(env->params, "reject_once_at");
+  d->motion_speed = breach_param_double(env->params, "motion_speed");
+  d->motion_from = breach_param_double(env->params, "motion_from");
   d->law = breach_param_instance(env->params, "law");
   const struct breach_field_spec spec = {
     .name = breach_param_string(env->params, "field"), .loc = BREACH_LOC_NODE, .ncomp = 1, .history = 1,
@@ -96,7 +115,7 @@ static int decay_start(void *state, double t0)
   const struct breach_mesh *m = d->env->mesh;
   for (breach_idx i = 0; i < m->n_nodes; i++)
     u[i] = d->u0 * (1.0 + d->slope * m->x[(size_t)i * (size_t)m->dim]);
-  (void)t0;
+  d->t_accepted = t0;
   if (d->law) {
     const size_t n = (size_t)m->n_nodes;
     d->law_buf = malloc(4 * n * sizeof *d->law_buf);
@@ -138,6 +157,10 @@ static int decay_advance(void *state, double t, double dt)
   if (t < d->fail_at && t + dt >= d->fail_at)
     return BREACH_ERROR(d->env->ctx, BREACH_ERR_SOLVER, "%s: injected failure "
                         "at t = %g s (fail_at)", d->env->name, d->fail_at);
+  if (!d->reject_done && t < d->reject_once_at && t + dt >= d->reject_once_at) {
+    d->reject_done = true;
+    return BREACH_RETRY;
+  }
   if (dt > d->reject_above) {
     breach_log(d->env->ctx, BREACH_LOG_DEBUG, d->env->name, "rejecting dt = "
                "%g s > %g s", dt, d->reject_above);
@@ -158,7 +181,14 @@ static int decay_accept(void *state, double t)
 {
   struct decay *d = state;
   d->accepted++;
-  (void)t;
+  d->t_accepted = t;
+  return BREACH_OK;
+}
+
+static int decay_motion(void *state, double *speed)
+{
+  const struct decay *d = state;
+  *speed = d->t_accepted >= d->motion_from ? d->motion_speed : 0.0;
   return BREACH_OK;
 }
 
@@ -167,6 +197,8 @@ static int decay_save(void *state, breach_checkpoint *cp)
   const struct decay *d = state;
   long counters[2] = {d->advances, d->accepted};
   BREACH_CALL(breach_checkpoint_put(cp, "counters", counters, sizeof counters));
+  BREACH_CALL(breach_checkpoint_put(cp, "t_accepted", &d->t_accepted,
+                                    sizeof d->t_accepted));
   return breach_checkpoint_put(cp, "nan_done", &d->nan_done, sizeof d->nan_done);
 }
 
@@ -178,6 +210,8 @@ static int decay_load(void *state, breach_checkpoint *cp)
   BREACH_CALL(breach_checkpoint_get(cp, "counters", counters, &bytes));
   d->advances = counters[0];
   d->accepted = counters[1];
+  bytes = sizeof d->t_accepted;
+  BREACH_CALL(breach_checkpoint_get(cp, "t_accepted", &d->t_accepted, &bytes));
   bytes = sizeof d->nan_done;
   return breach_checkpoint_get(cp, "nan_done", &d->nan_done, &bytes);
 }
@@ -205,6 +239,7 @@ static const struct breach_module_methods decay_methods = {
   .save = decay_save,
   .load = decay_load,
   .report = decay_report,
+  .motion = decay_motion,
 };
 
 static const struct breach_plugin decay_plugin = {
