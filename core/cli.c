@@ -229,15 +229,19 @@ static int cmd_doc(breach_ctx *ctx, const char *what)
          "A scene's top level holds `breach` (format version, 1), `title`, "
          "`description`, `plugins` (`path`: directories searched first), "
          "`mesh` (see [mesh.md](mesh.md)), `time`, `modules`, `transfers`, "
-         "`output` (see [output.md](output.md)) and `checkpoint`. Each entry "
-         "of `modules` has `plugin`, optional `name`, `subcycle` (a step "
-         "count or `auto`) and `params` (the plugin's parameters below); "
+         "`output` (see [output.md](output.md)), `checkpoint` and `coupling`. "
+         "Each entry of `modules` has `plugin`, optional `name`, `subcycle` "
+         "(a step count, `auto`, `{policy: motion, rest, moving, speed}` or "
+         "`{policy: adaptive, fraction, max}`: see the user guide) and "
+         "`params` (the plugin's parameters below); "
          "each entry of `transfers` has `plugin`, optional `name`, `after` "
          "(the module it follows; default the last) and `params`.\n\n"
          "### `time`\n\n");
   breach_schema_write_markdown(stdout, breach_run_time_schema());
   printf("\n### `checkpoint`\n\n");
   breach_schema_write_markdown(stdout, breach_run_checkpoint_schema());
+  printf("\n### `coupling`\n\n");
+  breach_schema_write_markdown(stdout, breach_run_coupling_schema());
   printf("\n");
   static const enum breach_kind kinds[] = {BREACH_KIND_MODULE,
                                            BREACH_KIND_TRANSFER,

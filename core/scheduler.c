@@ -479,9 +479,10 @@ static int attempt(breach_run *run, double dt, bool cycle_end, char *why,
     }
   }
   *who = -1;
-  snprintf(why, why_size, "coupling did not converge in %ld sweeps at t = %g "
-           "s: residual %.3g > tolerance %g (transfers: %s)", c->iterations,
-           run->clock.t + dt, residual, c->tolerance, c->transfers);
+  snprintf(why, why_size, "coupling did not converge in %ld sweeps in the "
+           "step from t = %g s to %g s: residual %.3g > tolerance %g "
+           "(transfers: %s)", c->iterations, run->clock.t, run->clock.t + dt,
+           residual, c->tolerance, c->transfers);
   return BREACH_RETRY;
 }
 
