@@ -261,14 +261,15 @@ static int cmd_doc(breach_ctx *ctx, const char *what)
          "A scene's top level holds `breach` (format version, 1), `title`, "
          "`description`, `plugins` (`path`: directories searched first), "
          "`mesh` (see [mesh.md](mesh.md)), `time`, `modules`, `transfers`, "
-         "`output` (see [output.md](output.md)), `checkpoint` and `physics`. "
-         "Each entry of `modules` has `plugin`, optional `name`, `subcycle` "
-         "(a step count or `auto`), `params` (the plugin's parameters "
-         "below) and `fields` (a map from the plugin's field names to the "
-         "scene's, so that two instances of one plugin can run side by "
-         "side); each entry of `transfers` has `plugin`, optional `name`, "
-         "`after` (the module it follows; default the last), `params` and "
-         "`fields`.\n\n"
+         "`output` (see [output.md](output.md)), `checkpoint`, `physics` "
+         "and `coupling`. Each entry of `modules` has `plugin`, optional "
+         "`name`, `subcycle` (a step count, `auto`, `{policy: motion, rest, "
+         "moving, speed}` or `{policy: adaptive, fraction, max}`: see the "
+         "user guide), `params` (the plugin's parameters below) and "
+         "`fields` (a map from the plugin's field names to the scene's, so "
+         "that two instances of one plugin can run side by side); each "
+         "entry of `transfers` has `plugin`, optional `name`, `after` (the "
+         "module it follows; default the last), `params` and `fields`.\n\n"
          "### `time`\n\n");
   breach_schema_write_markdown(stdout, breach_run_time_schema());
   printf("\n### `checkpoint`\n\n");
@@ -279,6 +280,8 @@ static int cmd_doc(breach_ctx *ctx, const char *what)
          "and `gravity`, the rockfill module's `gravity`) may only repeat "
          "it: a different value is an error naming both places.\n\n");
   breach_schema_write_markdown(stdout, breach_run_physics_schema());
+  printf("\n### `coupling`\n\n");
+  breach_schema_write_markdown(stdout, breach_run_coupling_schema());
   printf("\n");
   static const enum breach_kind kinds[] = {BREACH_KIND_MODULE,
                                            BREACH_KIND_TRANSFER,

@@ -285,11 +285,12 @@ BREACH_EXPORT int breach_registry_scan(breach_ctx *ctx, breach_scan_fn fn,
 /* Parameter schemas as a Markdown table (name, type, unit, default, doc). */
 BREACH_EXPORT void breach_schema_write_markdown(FILE *f,
                                                 const struct breach_param *schema);
-/* The kernel's own scene sections `time`, `checkpoint` and `physics`
- * (static). */
+/* The kernel's own scene sections `time`, `checkpoint`, `physics` and
+ * `coupling` (static). */
 BREACH_EXPORT const struct breach_param *breach_run_time_schema(void);
 BREACH_EXPORT const struct breach_param *breach_run_checkpoint_schema(void);
 BREACH_EXPORT const struct breach_param *breach_run_physics_schema(void);
+BREACH_EXPORT const struct breach_param *breach_run_coupling_schema(void);
 
 /* The scene of a run (borrowed from the run; valid in the hooks of
  * breach_run_options). */
