@@ -17,6 +17,7 @@ breach_plugins = {
   'constitutive-bingham' : [files('constitutive/bingham.c'), [], true],
   'constitutive-mu-of-i' : [files('constitutive/mu-of-i.c'), [], true],
   'transfer-copy' : [files('transfer/copy.c'), [], true],
+  'module-diffusion' : [files('template/diffusion.c'), [], true],
   'module-fluid-levelset' : [files('fluid/levelset.c', 'fluid/edges.c',
                                    'fluid/bc.c', 'fluid/step.c',
                                    'fluid/surface.c'), [], true],
