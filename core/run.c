@@ -783,3 +783,41 @@ double breach_run_time(const breach_run *run) { return run->clock.t; }
 long breach_run_steps(const breach_run *run) { return run->clock.steps; }
 const breach_scene *breach_run_scene(const breach_run *run) { return run->scene; }
 void breach_run_interrupt(breach_run *run) { run->interrupted = 1; }
+
+int breach_run_describe_fields(const breach_run *run, const char *instance,
+                               FILE *out)
+{
+  static const char *const loc_names[] = {"node", "element", "particle"};
+  size_t rows = 0;
+  for (size_t i = 0; i < breach_fields_count(run->fields); i++) {
+    breach_field *f = breach_fields_at(run->fields, i);
+    for (size_t k = 0; k < breach_field_declaration_count(f); k++) {
+      const char *who;
+      unsigned access;
+      breach_field_declaration(f, k, &who, &access);
+      if (strcmp(who, instance) != 0) continue;
+      if (!rows++)
+        fprintf(out, "| field | access | location | components | unit | "
+                     "description |\n| --- | --- | --- | --- | --- | --- |\n");
+      char what[96];
+      snprintf(what, sizeof what, "%s%s%s%s%s",
+               access & BREACH_FIELD_WRITE ? "writes" : "reads",
+               (access & BREACH_FIELD_OPTIONAL) ? ", optional" : "",
+               (access & BREACH_FIELD_STATE) ? ", state" : "",
+               (access & BREACH_FIELD_RECOMPUTED) ? ", recomputed" : "",
+               breach_field_history(f) ? ", with history" : "");
+      char comps[32];
+      if (breach_field_is_vector(f))
+        snprintf(comps, sizeof comps, "dim");
+      else
+        snprintf(comps, sizeof comps, "%d", breach_field_ncomp(f));
+      const char *unit = breach_field_unit(f);
+      const char *doc = breach_field_doc(f);
+      fprintf(out, "| `%s` | %s | %s | %s | %s | %s |\n", breach_field_name(f),
+              what, loc_names[breach_field_loc(f)], comps,
+              unit && *unit ? unit : "", doc ? doc : "");
+    }
+  }
+  if (!rows) fprintf(out, "No fields.\n");
+  return BREACH_OK;
+}

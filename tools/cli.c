@@ -174,6 +174,9 @@ static void print_entry(void *user, const struct breach_plugin_entry *e)
 struct describe {
   const char *name;
   int found;
+  enum breach_kind kind;   /* of the plugin found */
+  char plugin[128];        /* its name */
+  char *example;           /* its descriptor's example, copied */
 };
 
 static void describe_entry(void *user, const struct breach_plugin_entry *e)
@@ -192,18 +195,86 @@ static void describe_entry(void *user, const struct breach_plugin_entry *e)
   else
     printf("No parameters.\n");
   printf("\n");
+  d->kind = p->kind;
+  snprintf(d->plugin, sizeof d->plugin, "%s", p->name);
+  free(d->example);
+  d->example = p->example ? strdup(p->example) : NULL;
+}
+
+/* Fields of a module or transfer, listed from its own declaration: the
+ * plugin runs its init in a check of a small scene (its descriptor's
+ * example when that is a whole scene, else a unit square with the example
+ * or default parameters). */
+#define DESCRIBE_INSTANCE "described"
+
+/* In an example scene the plugin's entry has no `name`, so its instance
+ * is called after the plugin. */
+static int describe_fields_hook(void *user, breach_run *run, const char *dir)
+{
+  (void)dir;
+  return breach_run_describe_fields(run, user, stdout);
+}
+
+static void describe_fields(breach_ctx *ctx, const struct describe *d)
+{
+  if (d->kind != BREACH_KIND_MODULE && d->kind != BREACH_KIND_TRANSFER) return;
+  printf("Fields it declares%s:\n\n", d->example ? " (in its example)" : "");
+  fflush(stdout);
+  char path[] = "/tmp/breach-describe-XXXXXX.yaml";
+  int fd = mkstemps(path, 5);
+  FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+  if (!f) {
+    printf("(cannot write a scratch scene: %s)\n\n", strerror(errno));
+    if (fd >= 0) close(fd);
+    return;
+  }
+  bool whole = d->example && strstr(d->example, "modules:");
+  if (whole) {
+    fputs(d->example, f);
+  } else {
+    fprintf(f, "breach: 1\n"
+               "mesh:\n  geometry:\n    dim: 2\n    size: 0.5\n"
+               "    polygons:\n      - {region: box, points: [[0, 0], "
+               "[1, 0], [1, 1], [0, 1]]}\n"
+               "time: {end: 1, dt_max: 0.1}\n"
+               "%s:\n  - name: " DESCRIBE_INSTANCE "\n    plugin: %s\n",
+            d->kind == BREACH_KIND_MODULE ? "modules" : "transfers", d->plugin);
+    if (d->example) fprintf(f, "    params: %s\n", d->example);
+  }
+  fclose(f);
+  struct breach_run_options o = {.version = BREACH_RUN_OPTIONS_VERSION,
+                                 .progress = BREACH_PROGRESS_NONE,
+                                 .check_only = true,
+                                 .hook_user = whole ? (void *)d->plugin
+                                                    : (void *)DESCRIBE_INSTANCE,
+                                 .on_open = describe_fields_hook};
+  breach_run *run = NULL;
+  breach_ctx_set_log_level(ctx, BREACH_LOG_ERROR);
+  if (breach_run_open(ctx, path, &o, &run)) {
+    printf("(not instantiated: %s%s)\n", breach_error_message(ctx),
+           whole ? "" : "; a plugin that needs other plugins lists its "
+                        "fields from an example scene in its descriptor");
+    breach_error_clear(ctx);
+  }
+  printf("\n");
+  unlink(path);
 }
 
 static int cmd_plugins(breach_ctx *ctx, const char *describe)
 {
   if (describe) {
     struct describe d = {.name = describe};
-    if (breach_registry_scan(ctx, describe_entry, &d)) return fail(ctx);
+    if (breach_registry_scan(ctx, describe_entry, &d)) {
+      free(d.example);
+      return fail(ctx);
+    }
     if (!d.found) {
       fprintf(stderr, "breach: error: no plugin named '%s' on the search "
               "path (breach plugins lists them)\n", describe);
       return EXIT_ERROR;
     }
+    describe_fields(ctx, &d);
+    free(d.example);
     return EXIT_OK;
   }
   printf("%-12s %-22s %-7s %s\n", "kind", "name", "version", "summary");

@@ -292,6 +292,13 @@ BREACH_EXPORT const struct breach_param *breach_run_checkpoint_schema(void);
 BREACH_EXPORT const struct breach_param *breach_run_physics_schema(void);
 BREACH_EXPORT const struct breach_param *breach_run_coupling_schema(void);
 
+/* A Markdown table of the fields the run's module or transfer `instance`
+ * declares: the name it uses (and the scene's, when bound), reads or
+ * writes (optional, state, recomputed), location, components, unit and
+ * doc.  For `breach plugins -d`; valid from the on_open hook on. */
+BREACH_EXPORT int breach_run_describe_fields(const breach_run *run,
+                                             const char *instance, FILE *out);
+
 /* The scene of a run (borrowed from the run; valid in the hooks of
  * breach_run_options). */
 BREACH_EXPORT const breach_scene *breach_run_scene(const breach_run *run);
