@@ -175,44 +175,6 @@ int breach_mesh_bins_build(breach_ctx *ctx, struct breach_mesh *m)
   return BREACH_OK;
 }
 
-/* Barycentric coordinates of x in element e. */
-static void barycentric(const struct breach_mesh *m, breach_idx e,
-                        const double *x, double *l)
-{
-  const int dim = m->dim, nv = dim + 1;
-  const breach_idx *v = &m->elem[(size_t)e * (size_t)nv];
-  const double *a = &m->x[(size_t)v[0] * (size_t)dim];
-  if (dim == 2) {
-    const double *b = &m->x[(size_t)v[1] * 2], *c = &m->x[(size_t)v[2] * 2];
-    double det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
-    double px = x[0] - a[0], py = x[1] - a[1];
-    l[1] = (px * (c[1] - a[1]) - (c[0] - a[0]) * py) / det;
-    l[2] = ((b[0] - a[0]) * py - px * (b[1] - a[1])) / det;
-    l[0] = 1.0 - l[1] - l[2];
-    return;
-  }
-  const double *b = &m->x[(size_t)v[1] * 3], *c = &m->x[(size_t)v[2] * 3];
-  const double *d = &m->x[(size_t)v[3] * 3];
-  double u[3], w[3], z[3], p[3];
-  for (int i = 0; i < 3; i++) {
-    u[i] = b[i] - a[i];
-    w[i] = c[i] - a[i];
-    z[i] = d[i] - a[i];
-    p[i] = x[i] - a[i];
-  }
-  /* Cramer's rule on [u w z] l = p */
-#define DET3(A, B, C)                                                         \
-  ((A)[0] * ((B)[1] * (C)[2] - (B)[2] * (C)[1]) -                             \
-   (A)[1] * ((B)[0] * (C)[2] - (B)[2] * (C)[0]) +                             \
-   (A)[2] * ((B)[0] * (C)[1] - (B)[1] * (C)[0]))
-  double det = DET3(u, w, z);
-  l[1] = DET3(p, w, z) / det;
-  l[2] = DET3(u, p, z) / det;
-  l[3] = DET3(u, w, p) / det;
-#undef DET3
-  l[0] = 1.0 - l[1] - l[2] - l[3];
-}
-
 /* Index of the smallest coordinate. */
 static int min_coord(const double *l, int n)
 {
@@ -239,7 +201,7 @@ breach_idx breach_mesh_locate(const struct breach_mesh *m, const double *x,
   if (hint >= 0 && hint < m->n_elems) {
     breach_idx e = hint;
     for (int step = 0; step < LOCATE_WALK_STEPS && e >= 0; step++) {
-      barycentric(m, e, x, l);
+      breach_mesh_barycentric(m, e, x, l);
       int k = min_coord(l, nv);
       if (l[k] >= -LOCATE_BARY_TOL) return found(l, nv, bary, e);
       /* leaving through the boundary may mean outside, or a concave
@@ -260,7 +222,7 @@ breach_idx breach_mesh_locate(const struct breach_mesh *m, const double *x,
   double best_min = -INFINITY, best_l[4] = {0, 0, 0, 0};
   for (breach_idx k = b->ptr[bin]; k < b->ptr[bin + 1]; k++) {
     breach_idx e = b->elem[k];
-    barycentric(m, e, x, l);
+    breach_mesh_barycentric(m, e, x, l);
     double lmin = l[min_coord(l, nv)];
     if (lmin >= 0) return found(l, nv, bary, e);
     if (lmin > best_min) {

@@ -8,7 +8,7 @@ core_sources = files(
   # scene, parameters, units
   'scene.c', 'params.c', 'units.c',
   # mesh
-  'mesh.c', 'mesh-topology.c', 'mesh-locate.c', 'mesh-quality.c',
+  'mesh.c', 'mesh-element.c', 'mesh-topology.c', 'mesh-locate.c', 'mesh-quality.c',
   'mesh-msh.c', 'mesh-mdpa.c', 'mesh-geometry.c',
   # fields and output
   'fields.c', 'output.c', 'checkpoint.c',

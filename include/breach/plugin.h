@@ -105,6 +105,25 @@ BREACH_EXPORT breach_idx breach_mesh_locate(const struct breach_mesh *mesh,
                                             const double *x, breach_idx hint,
                                             double *bary);
 
+/* -- Element geometry (kernel services, since ABI 2.0) -------------------- */
+/* Gradients of the dim + 1 linear shape functions of element e:
+ * grad[k * dim + d] = dN_k / dx_d [1/m] for local vertex k (the order of
+ * mesh->elem) and direction d, (dim + 1) * dim values written.  Returns
+ * the element's measure |det J| / dim! [m^dim] (area in 2D, volume in 3D),
+ * computed from the coordinates, not read from mesh->elem_volume.  No
+ * checks and no allocation: for hot loops; a degenerate element gives
+ * non-finite gradients and a zero measure. */
+BREACH_EXPORT double breach_mesh_gradients(const struct breach_mesh *mesh,
+                                           breach_idx e, double *grad);
+/* Barycentric coordinates of the point x (dim coordinates [m]) in element
+ * e: bary[k] (dim + 1 values, summing to 1) is the weight of local vertex
+ * k.  Any x: coordinates outside [0, 1] mean x is outside e.  No checks
+ * and no allocation, as breach_mesh_gradients. */
+BREACH_EXPORT void breach_mesh_barycentric(const struct breach_mesh *mesh,
+                                           breach_idx e, const double *x,
+                                           double *bary);
+/* -- end element geometry ------------------------------------------------- */
+
 /* ------------------------------------------------------------------------ */
 /* Fields: named arrays on nodes, elements or particles.                      */
 

@@ -8,44 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* From the inverse of the Jacobian of x -> (x1-x0, ...). */
-void fluid_element_gradients(const struct breach_mesh *m, breach_idx e,
-                              double *grad)
-{
-  const int d = m->dim, nv = d + 1;
-  const breach_idx *v = m->elem + (size_t)e * (size_t)nv;
-  const double *x0 = m->x + (size_t)v[0] * (size_t)d;
-  double J[FLUID_MAX_DIM][FLUID_MAX_DIM]; /* J[r][c] = x_{c+1}[r] - x_0[r] */
-  for (int c = 0; c < d; c++)
-    for (int r = 0; r < d; r++)
-      J[r][c] = m->x[(size_t)v[c + 1] * (size_t)d + (size_t)r] - x0[r];
-  double inv[FLUID_MAX_DIM][FLUID_MAX_DIM];
-  if (d == 2) {
-    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    inv[0][0] = J[1][1] / det;
-    inv[0][1] = -J[0][1] / det;
-    inv[1][0] = -J[1][0] / det;
-    inv[1][1] = J[0][0] / det;
-  } else {
-    double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-                 J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-                 J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-    for (int r = 0; r < 3; r++)
-      for (int c = 0; c < 3; c++) {
-        int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3,
-            c2 = (r + 2) % 3;
-        inv[r][c] = (J[r1][c1] * J[r2][c2] - J[r1][c2] * J[r2][c1]) / det;
-      }
-  }
-  /* row k of inv is grad N_{k+1}; grad N_0 = -sum */
-  for (int c = 0; c < d; c++) grad[c] = 0;
-  for (int k = 0; k < d; k++)
-    for (int c = 0; c < d; c++) {
-      grad[(size_t)(k + 1) * (size_t)d + (size_t)c] = inv[k][c];
-      grad[c] -= inv[k][c];
-    }
-}
-
 /* Position of column j in row i of the node graph (rows are sorted). */
 static breach_idx row_find(const struct breach_mesh *m, breach_idx i,
                            breach_idx j)
@@ -87,7 +49,7 @@ int fluid_edges_build(struct fluid *f)
     for (breach_idx q = m->n2e_ptr[i]; q < m->n2e_ptr[i + 1]; q++) {
       breach_idx el = m->n2e[q];
       const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
-      fluid_element_gradients(m, el, grad);
+      breach_mesh_gradients(m, el, grad);
       double vol = m->elem_volume[el];
       int li = 0;
       while (li < nv && v[li] != i) li++;

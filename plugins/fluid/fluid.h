@@ -160,11 +160,6 @@ struct fluid {
 int fluid_edges_build(struct fluid *f);
 void fluid_edges_free(struct fluid_edges *e);
 
-/* Gradients of the barycentric shape functions of element e (nv * dim,
- * interleaved). */
-void fluid_element_gradients(const struct breach_mesh *m, breach_idx e,
-                             double *grad);
-
 /* Wet list, band and layers from phi. */
 void fluid_layers(struct fluid *f, const double *phi);
 /* Velocity u, pressure p and its gradient gp (given on the wet nodes)

@@ -471,7 +471,7 @@ static void surface_pressure(struct fluid *f, const double *phi)
       for (int k = 0; k < nv; k++) wet = wet || phi[v[k]] < 0;
       if (!wet) continue;
       double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM], g[FLUID_MAX_DIM] = {0};
-      fluid_element_gradients(m, el, grad);
+      breach_mesh_gradients(m, el, grad);
       for (int k = 0; k < nv; k++)
         for (int a = 0; a < d; a++)
           g[a] += phi[v[k]] * grad[(size_t)k * (size_t)d + (size_t)a];

@@ -279,7 +279,7 @@ void fluid_redistance(struct fluid *f, double *phi)
     }
     if (!neg || !pos) continue;
     double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM], g[FLUID_MAX_DIM] = {0};
-    fluid_element_gradients(m, el, grad);
+    breach_mesh_gradients(m, el, grad);
     for (int k = 0; k < nv; k++)
       for (int a = 0; a < d; a++) g[a] += phi[v[k]] * grad[(size_t)k * (size_t)d + (size_t)a];
     double gn = 0;

@@ -39,59 +39,6 @@
  * spread over the element rather than along one edge. */
 #define REFILL_STRIDE 7
 
-
-double pfem2_gradients(const struct breach_mesh *m, breach_idx e, double *grad)
-{
-  const int dim = m->dim;
-  const breach_idx *c = elem_nodes(m, e);
-  const double *x0 = node_x(m, c[0]);
-  double J[3][3];
-  for (int k = 0; k < dim; k++)
-    for (int d = 0; d < dim; d++) J[d][k] = node_x(m, c[k + 1])[d] - x0[d];
-  double det, inv[3][3];
-  if (dim == 2) {
-    det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    inv[0][0] = J[1][1] / det;
-    inv[0][1] = -J[0][1] / det;
-    inv[1][0] = -J[1][0] / det;
-    inv[1][1] = J[0][0] / det;
-  } else {
-    det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-          J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-          J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) {
-        /* cofactor of J[j][i] over det: the adjugate's (i, j) entry */
-        int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
-        inv[i][j] = (J[r0][c0] * J[r1][c1] - J[r0][c1] * J[r1][c0]) / det;
-      }
-  }
-  /* row k of J^-1 is grad N_{k+1}; N_0 = 1 - sum */
-  for (int d = 0; d < dim; d++) grad[d] = 0;
-  for (int k = 0; k < dim; k++)
-    for (int d = 0; d < dim; d++) {
-      grad[(k + 1) * dim + d] = inv[k][d];
-      grad[d] -= inv[k][d];
-    }
-  return fabs(det) / (dim == 2 ? 2.0 : 6.0);
-}
-
-void pfem2_bary(const struct breach_mesh *m, breach_idx e, const double *x,
-                double *l)
-{
-  const int dim = m->dim;
-  double grad[PFEM2_MAX_NV * 3];
-  pfem2_gradients(m, e, grad);
-  const double *x0 = node_x(m, elem_nodes(m, e)[0]);
-  double sum = 0;
-  for (int k = 1; k <= dim; k++) {
-    l[k] = 0;
-    for (int d = 0; d < dim; d++) l[k] += grad[k * dim + d] * (x[d] - x0[d]);
-    sum += l[k];
-  }
-  l[0] = 1.0 - sum;
-}
-
 void pfem2_particles_view(struct pfem2 *s)
 {
   s->p.n = breach_fields_particle_count(s->env->fields);
@@ -488,7 +435,7 @@ static void new_particle(const struct pfem2 *s, breach_idx e, const double *x,
 {
   double l[PFEM2_MAX_NV], x0[3];
   breach_idx f = e;
-  pfem2_bary(s->mesh, e, x, l);
+  breach_mesh_barycentric(s->mesh, e, x, l);
   if (back > 0) {
     double u0[3];
     pfem2_interpolate(s, e, l, u, phase, false, u0);
@@ -496,7 +443,7 @@ static void new_particle(const struct pfem2 *s, breach_idx e, const double *x,
     breach_idx g = breach_mesh_locate(s->mesh, x0, e, NULL);
     if (g >= 0) {
       f = g;
-      pfem2_bary(s->mesh, f, x0, l);
+      breach_mesh_barycentric(s->mesh, f, x0, l);
     }
   }
   /* the level set itself, so that new particles keep it linear */
@@ -654,7 +601,7 @@ void pfem2_particles_project(struct pfem2 *s, double *node_vel,
     for (breach_idx i = s->elem_ptr[e]; i < s->elem_ptr[e + 1]; i++) {
       double l[PFEM2_MAX_NV], f[4];
       const double *x = p->x + (size_t)i * (size_t)dim;
-      pfem2_bary(m, e, x, l);
+      breach_mesh_barycentric(m, e, x, l);
       f[0] = p->phase[i];
       for (int d = 0; d < dim; d++) f[1 + d] = p->v[(size_t)i * (size_t)dim + (size_t)d];
       for (int k = 0; k < nv; k++) {
@@ -771,7 +718,7 @@ void pfem2_particles_update(struct pfem2 *s, const double *u_new,
       double l[PFEM2_MAX_NV], un[3], uo[3];
       double *v = p->v + (size_t)i * (size_t)dim;
       const bool rock = p->phase[i] < 0;
-      pfem2_bary(m, e, p->x + (size_t)i * (size_t)dim, l);
+      breach_mesh_barycentric(m, e, p->x + (size_t)i * (size_t)dim, l);
       pfem2_interpolate(s, e, l, u_new, phase, rock, un);
       pfem2_interpolate(s, e, l, u_old, phase, rock, uo);
       for (int d = 0; d < dim; d++)

@@ -168,7 +168,7 @@ void pfem2_cut_element(const struct breach_mesh *m, breach_idx e,
   const int dim = m->dim, nv = dim + 1;
   const breach_idx *c = elem_nodes(m, e);
   double grad[PFEM2_MAX_NV * 3], ph[PFEM2_MAX_NV];
-  const double V = pfem2_gradients(m, e, grad);
+  const double V = breach_mesh_gradients(m, e, grad);
   int side[2][PFEM2_MAX_NV], ns[2] = {0, 0};
   double big = 0;
   for (int k = 0; k < nv; k++) {
@@ -776,7 +776,7 @@ static int update_viscosity(struct pfem2 *s, const double *phase)
       continue;
     }
     double grad[PFEM2_MAX_NV * 3], G[3][3] = {{0}};
-    pfem2_gradients(m, e, grad);
+    breach_mesh_gradients(m, e, grad);
     double p = 0, p_w = 0;
     for (int k = 0; k < nv; k++) {
       const double *u = s->sol + (size_t)c[k] * (size_t)B;
@@ -853,7 +853,7 @@ static void element_system(const struct pfem2 *s, breach_idx e, double dt,
   const breach_idx *c = elem_nodes(m, e);
   double grad[PFEM2_MAX_NV * 3];
   struct pfem2_cut cut;
-  const double V = pfem2_gradients(m, e, grad);
+  const double V = breach_mesh_gradients(m, e, grad);
   pfem2_cut_element(m, e, phase, &cut);
   const double mu[2] = {s->elem_mu[e], s->viscosity[PFEM2_AIR]};
   const double h = m->elem_hmin[e];
@@ -1251,7 +1251,7 @@ void pfem2_solve_project_residual(struct pfem2 *s, double dt)
     const breach_idx *c = elem_nodes(m, e);
     double grad[PFEM2_MAX_NV * 3], gradp[3] = {0, 0, 0}, fbar[3] = {0, 0, 0};
     struct pfem2_cut cut;
-    pfem2_gradients(m, e, grad);
+    breach_mesh_gradients(m, e, grad);
     pfem2_cut_element(m, e, phase, &cut);
     const double mu[2] = {s->elem_mu[e], s->viscosity[PFEM2_AIR]};
     for (int k = 0; k < nv; k++)

@@ -185,13 +185,6 @@ struct pfem2 {
 
 /* ---- pfem2-particles.c ---- */
 
-/* Inverse Jacobian of element e: grad[k * dim + d] = dN_k/dx_d; returns the
- * volume [m^dim]. */
-double pfem2_gradients(const struct breach_mesh *m, breach_idx e, double *grad);
-/* Barycentric coordinates of x in element e (any x: may be negative). */
-void pfem2_bary(const struct breach_mesh *m, breach_idx e, const double *x,
-                double *l);
-
 /* Fetch the particle field views after a resize. */
 void pfem2_particles_view(struct pfem2 *s);
 /* The barycentric seed lattice of one simplex: level L (dim + 1 indices

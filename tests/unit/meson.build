@@ -21,6 +21,7 @@ unit_tests += {
 unit_tests += {
   'mesh-topology' : files('mesh-topology.c'),
   'mesh-locate' : files('mesh-locate.c'),
+  'mesh-element' : files('mesh-element.c'),
   'mesh-msh' : files('mesh-msh.c'),
   'mesh-mdpa' : files('mesh-mdpa.c'),
   'mesh-geometry' : files('mesh-geometry.c'),

@@ -161,7 +161,7 @@ static void test_seed(breach_ctx *ctx)
   for (breach_idx i = 0; i < r.s.p.n; i++) {
     double l[4];
     breach_idx e = (breach_idx)r.s.p.elem[i];
-    pfem2_bary(r.mesh, e, r.s.p.x + 3 * i, l);
+    breach_mesh_barycentric(r.mesh, e, r.s.p.x + 3 * i, l);
     T_CHECK(fmin(fmin(l[0], l[1]), fmin(l[2], l[3])) > 0);
   }
   rig_close(&r);
@@ -185,7 +185,7 @@ static double revolution_error(breach_ctx *ctx, struct rig *r, double fraction,
     err = fmax(err, d);
     /* the element found is the one holding the particle */
     double l[3];
-    pfem2_bary(r->mesh, (breach_idx)r->s.p.elem[i], r->s.p.x + 2 * i, l);
+    breach_mesh_barycentric(r->mesh, (breach_idx)r->s.p.elem[i], r->s.p.x + 2 * i, l);
     T_CHECK(fmin(l[0], fmin(l[1], l[2])) > -1e-9);
     /* displacement is accumulated along the way */
     T_CLOSE(r->s.p.disp[2 * i], r->s.p.x[2 * i] - x0[2 * i], 1e-12);
@@ -290,7 +290,7 @@ static void test_rebuild(breach_ctx *ctx)
   /* refilled particles sit in their element and take the nodal phase */
   for (breach_idx i = r.s.elem_ptr[3]; i < r.s.elem_ptr[4]; i++) {
     double l[3];
-    pfem2_bary(r.mesh, 3, r.s.p.x + 2 * i, l);
+    breach_mesh_barycentric(r.mesh, 3, r.s.p.x + 2 * i, l);
     T_CHECK(fmin(l[0], fmin(l[1], l[2])) > 0);
     T_CHECK(r.s.p.phase[i] == -1.0);
     T_CHECK(r.s.p.elem[i] == 3.0);
