@@ -5,8 +5,8 @@
 core_sources = files(
   # context, registry, scheduler (ctx.c, registry.c, run.c, scheduler.c)
   'ctx.c', 'registry.c', 'run.c', 'scheduler.c',
-  # scene, parameters, units
-  'scene.c', 'params.c', 'units.c',
+  # scene, parameters, units, message helpers
+  'scene.c', 'params.c', 'units.c', 'message.c',
   # mesh
   'mesh.c', 'mesh-element.c', 'mesh-topology.c', 'mesh-locate.c', 'mesh-quality.c',
   'mesh-msh.c', 'mesh-mdpa.c', 'mesh-geometry.c',

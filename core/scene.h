@@ -26,10 +26,6 @@ int breach_snode_check_keys(breach_ctx *ctx, const breach_snode *map,
  * breach_snode_get (a key the kernel and the plugins do not know). */
 int breach_scene_check_unused(breach_ctx *ctx, const breach_scene *scene);
 
-/* The candidate nearest to `word` by edit distance, or NULL when none is
- * close enough to be a plausible typo. */
-const char *breach_suggest(const char *word, const char *const *candidates,
-                           size_t n);
 
 /* Factor f such that a value in unit `from` times f is in unit `to`
  * ("mm" -> "m": 1e-3).  Units are products of SI symbols with prefixes and

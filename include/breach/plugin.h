@@ -307,6 +307,28 @@ BREACH_EXPORT const breach_snode *breach_param_node(const breach_params *p,
 BREACH_EXPORT bool breach_param_given(const breach_params *p,
                                       const char *name);
 
+/* -- Messages (kernel services, since ABI 2.0) ---------------------------- */
+/* The candidate nearest to `word` for "did you mean '...'?", or NULL when
+ * none is within the distance threshold.  The distance is the optimal
+ * string alignment distance (insertions, deletions, substitutions and
+ * swaps of adjacent characters), case-insensitive; a candidate is within
+ * the threshold when its distance is at most 1 + (the longer length) / 4
+ * and below the shorter length (no suggestion replaces a whole word).
+ * Ties go to the earlier candidate; NULL candidates are skipped, and words
+ * or candidates longer than 64 bytes never match.  Returns one of the
+ * candidates' pointers (borrowed). */
+BREACH_EXPORT const char *breach_suggest(const char *word,
+                                         const char *const *candidates,
+                                         size_t n);
+/* Bytes breach_format_point needs for any point of up to 3 coordinates. */
+#define BREACH_POINT_TEXT_BYTES 64
+/* Write the point x (dim coordinates, %g each) as "(0.25, 1.5)" or
+ * "(0.25, 1.5, 2)" into buf of `size` bytes, for messages; truncated to
+ * fit, always terminated when size > 0.  Returns buf. */
+BREACH_EXPORT const char *breach_format_point(char *buf, size_t size,
+                                              const double *x, int dim);
+/* -- end messages --------------------------------------------------------- */
+
 /* ------------------------------------------------------------------------ */
 /* Plugin descriptor and the head of every method table.                     */
 

@@ -23,42 +23,16 @@
  * around a slip node count as one plane: a kink sharper than 30 degrees is
  * an edge (3D) or corner, where the velocity may only follow the edge */
 #define FLUID_SLIP_SHARP_SIN 0.5
-/* Largest edit distance a misspelt group name may have to be suggested. */
-#define FLUID_SUGGEST_DISTANCE 3
-
-int fluid_edit_distance(const char *a, const char *b)
-{
-  enum { CAP = 8, LEN = 64 };
-  size_t la = strlen(a), lb = strlen(b);
-  if (la >= LEN || lb >= LEN) return CAP;
-  int prev[LEN + 1], cur[LEN + 1];
-  for (size_t j = 0; j <= lb; j++) prev[j] = (int)j;
-  for (size_t i = 1; i <= la; i++) {
-    cur[0] = (int)i;
-    for (size_t j = 1; j <= lb; j++) {
-      int sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
-      int del = prev[j] + 1, ins = cur[j - 1] + 1;
-      cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
-    }
-    memcpy(prev, cur, sizeof prev);
-  }
-  return prev[lb] < CAP ? prev[lb] : CAP;
-}
-
 /* "group 'inlt' is not a boundary of the mesh (did you mean 'inlet'?)" */
 static int unknown_group(struct fluid *f, const breach_snode *where,
                          const char *name, int dim, const char *what)
 {
-  const char *best = NULL;
-  int best_d = FLUID_SUGGEST_DISTANCE + 1;
-  for (int g = 0; g < f->mesh->n_groups; g++) {
-    if (f->mesh->groups[g].dim != dim) continue;
-    int dist = fluid_edit_distance(name, f->mesh->groups[g].name);
-    if (dist < best_d) {
-      best_d = dist;
-      best = f->mesh->groups[g].name;
-    }
-  }
+  /* candidates: the groups of that dimension (others stay NULL) */
+  const char **names = calloc((size_t)f->mesh->n_groups + 1, sizeof *names);
+  for (int g = 0; names && g < f->mesh->n_groups; g++)
+    if (f->mesh->groups[g].dim == dim) names[g] = f->mesh->groups[g].name;
+  const char *best = names ? breach_suggest(name, names, (size_t)f->mesh->n_groups) : NULL;
+  free(names);
   if (best)
     return BREACH_ERROR(f->ctx, BREACH_ERR_INPUT, "%s: %s: the mesh has no %s "
                         "'%s' (did you mean '%s'?)", breach_snode_where(where),

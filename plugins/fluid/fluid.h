@@ -205,18 +205,4 @@ int fluid_step(struct fluid *f, double t, double dt);
 /* [s] largest stable step for the velocity u at CFL number cfl. */
 double fluid_dt_limit(const struct fluid *f, const double *u, double cfl);
 
-/* Edit distance between a and b, capped at 8 (for did-you-mean). */
-int fluid_edit_distance(const char *a, const char *b);
-
-/* Bytes of a point written by fluid_point_text. */
-#define FLUID_POINT_BYTES 96
-/* "(x, y)" or "(x, y, z)" of the point x of dimension d into buf (of
- * FLUID_POINT_BYTES), for error messages; returns buf. */
-static inline const char *fluid_point_text(char *buf, const double *x, int d)
-{
-  if (d == 3) snprintf(buf, FLUID_POINT_BYTES, "(%g, %g, %g)", x[0], x[1], x[2]);
-  else snprintf(buf, FLUID_POINT_BYTES, "(%g, %g)", x[0], x[1]);
-  return buf;
-}
-
 #endif

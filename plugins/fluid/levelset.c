@@ -196,17 +196,17 @@ static int check_materials(struct fluid *f)
   f->n_porous = 0;
   for (breach_idx i = 0; i < f->n; i++) {
     const double *x = f->mesh->x + (size_t)i * (size_t)d;
-    char at[FLUID_POINT_BYTES];
+    char at[BREACH_POINT_TEXT_BYTES];
     BREACH_CHECK(por[i] > 0 && por[i] <= 1, f->ctx, BREACH_ERR_INPUT,
                  "%s: porosity %g at node %ld %s is outside (0, 1]", f->name,
-                 por[i], (long)i, fluid_point_text(at, x, d));
+                 por[i], (long)i, breach_format_point(at, sizeof at, x, d));
     if (por[i] == 1) {
       f->alpha[i] = 0;
       continue;
     }
     BREACH_CHECK(dia[i] > 0, f->ctx, BREACH_ERR_INPUT, "%s: grain diameter %g "
                  "m at porous node %ld %s must be positive", f->name, dia[i],
-                 (long)i, fluid_point_text(at, x, d));
+                 (long)i, breach_format_point(at, sizeof at, x, d));
     f->porous[f->n_porous++] = i;
   }
   return BREACH_OK;

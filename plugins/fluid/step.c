@@ -61,10 +61,11 @@ static int porous_update(struct fluid *f, const double *u, const double *us)
     unsigned long k;
     if (at && sscanf(at, "at point %lu", &k) == 1 && k < (unsigned long)f->n_porous) {
       const breach_idx i = f->porous[k];
-      char pt[FLUID_POINT_BYTES];
+      char pt[BREACH_POINT_TEXT_BYTES];
       return BREACH_ERROR(f->ctx, rc, "%s: %s; the point is node %ld at %s",
                           f->name, why, (long)i,
-                          fluid_point_text(pt, f->mesh->x + (size_t)i * (size_t)d, d));
+                          breach_format_point(pt, sizeof pt,
+                                              f->mesh->x + (size_t)i * (size_t)d, d));
     }
     return BREACH_ERROR(f->ctx, rc, "%s: %s", f->name, why);
   }

@@ -514,12 +514,12 @@ int fluid_initial_read(struct fluid *f, const breach_snode *node)
         if (s <= 0) p[i] = fmax(p[i], f->rho * g * (bh[d - 1] - x[d - 1]));
         inside += s < 0;
       }
-      char centre[FLUID_POINT_BYTES];
+      char centre[BREACH_POINT_TEXT_BYTES];
       BREACH_CHECK(inside > 0, f->ctx, BREACH_ERR_INPUT, "%s: %s: initial "
                    "water box %zu, centre %s, holds no node of the mesh: it "
                    "lies outside the mesh or is smaller than an element",
                    breach_snode_where(b), f->name, k,
-                   fluid_point_text(centre, c, d));
+                   breach_format_point(centre, sizeof centre, c, d));
     }
   }
   return BREACH_OK;

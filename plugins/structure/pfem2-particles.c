@@ -534,12 +534,11 @@ int pfem2_particles_check_empty(struct pfem2 *s, const double *phase, double t)
     double xc[3] = {0, 0, 0};
     for (int k = 0; k < s->nv; k++)
       for (int d = 0; d < s->dim; d++) xc[d] += node_x(m, c[k])[d] / s->nv;
-    char centre[96];
-    if (s->dim == 2) snprintf(centre, sizeof centre, "%g, %g", xc[0], xc[1]);
-    else snprintf(centre, sizeof centre, "%g, %g, %g", xc[0], xc[1], xc[2]);
-    return BREACH_ERROR(s->ctx, BREACH_ERR_SOLVER, "%s: element %ld (centre "
-                        "%s) lies in rockfill but holds no particle at t = %g "
-                        "s; set reseed: true", s->env->name, (long)e, centre, t);
+    char centre[BREACH_POINT_TEXT_BYTES];
+    return BREACH_ERROR(s->ctx, BREACH_ERR_SOLVER, "%s: element %ld, centred "
+                        "at %s, lies in rockfill but holds no particle at t = "
+                        "%g s; set reseed: true", s->env->name, (long)e,
+                        breach_format_point(centre, sizeof centre, xc, s->dim), t);
   }
   return BREACH_OK;
 }

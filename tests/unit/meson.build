@@ -15,6 +15,7 @@ unit_tests += {
   'scene-yaml' : files('scene-yaml.c'),
   'scene-params' : files('scene-params.c'),
   'units' : files('units.c'),
+  'message' : files('message.c'),
 }
 
 # mesh

@@ -302,7 +302,7 @@ static void test_rebuild(breach_ctx *ctx)
                                     r.s.refill_particles, u, phase, 0.0));
   T_CHECK(count_in(&r.s, 5) == 0);
   T_ERR(ctx, pfem2_particles_check_empty(&r.s, phase, 1.5), BREACH_ERR_SOLVER,
-        "pfem2: element 5 (centre");
+        "pfem2: element 5, centred at (");
   T_ERR(ctx, pfem2_particles_check_empty(&r.s, phase, 1.5), BREACH_ERR_SOLVER,
         "holds no particle at t = 1.5 s");
   free(u);
