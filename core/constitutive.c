@@ -29,11 +29,10 @@
  * pressures (kPa and up) at which friction matters */
 #define FD_PRESSURE_FLOOR 1.0
 
-/* The context scratch slots this file uses: shifted inputs, and the
- * viscosities evaluated at them (slot 0 is the scheduler's, 7 the
- * resistance laws'). */
-#define CONSTITUTIVE_SCRATCH_INPUT 5
-#define CONSTITUTIVE_SCRATCH_VALUE 6
+/* The context scratch buffers this file uses: shifted inputs, and the
+ * viscosities evaluated at them. */
+#define CONSTITUTIVE_SCRATCH_INPUT "kernel/constitutive-input"
+#define CONSTITUTIVE_SCRATCH_VALUE "kernel/constitutive-value"
 
 enum { IN_HI, IN_LO, IN_COUNT };
 enum { VAL_MU, VAL_HI, VAL_LO, VAL_COUNT };
@@ -210,14 +209,14 @@ int breach_constitutive_eval_sized(const struct breach_instance *law,
 
   double *tin[IN_COUNT] = {NULL}, *tval[VAL_COUNT] = {NULL};
   if (!out->viscosity || fd) {
-    double *v = breach_ctx_scratch(ctx, CONSTITUTIVE_SCRATCH_VALUE,
-                                   VAL_COUNT * n * sizeof *v);
+    double *v = breach_scratch(ctx, CONSTITUTIVE_SCRATCH_VALUE,
+                               VAL_COUNT * n * sizeof *v);
     if (!v) return BREACH_ERR_NOMEM;
     for (int k = 0; k < VAL_COUNT; k++) tval[k] = v + k * n;
   }
   if (fd) {
-    double *v = breach_ctx_scratch(ctx, CONSTITUTIVE_SCRATCH_INPUT,
-                                   IN_COUNT * n * sizeof *v);
+    double *v = breach_scratch(ctx, CONSTITUTIVE_SCRATCH_INPUT,
+                               IN_COUNT * n * sizeof *v);
     if (!v) return BREACH_ERR_NOMEM;
     for (int k = 0; k < IN_COUNT; k++) tin[k] = v + k * n;
   }

@@ -12,8 +12,13 @@
 #include <sundials/sundials_context.h>
 
 #define BREACH_MAX_TOPICS 32
-#define BREACH_SCRATCH_SLOTS 8
 #define BREACH_MESSAGE_BYTES 1024
+
+struct scratch_slot {
+  char *name;
+  void *data;
+  size_t bytes;
+};
 
 struct topic_level {
   char name[32];
@@ -44,8 +49,8 @@ struct breach_ctx {
   SUNContext sunctx;
   int threads;
 
-  void *scratch[BREACH_SCRATCH_SLOTS];
-  size_t scratch_bytes[BREACH_SCRATCH_SLOTS];
+  struct scratch_slot *scratch; /* named buffers, breach_scratch */
+  size_t n_scratch;
 
   breach_timer **timers;
   size_t n_timers;
@@ -107,7 +112,11 @@ void breach_ctx_destroy(breach_ctx **pctx)
   if (!ctx) return;
   for (size_t i = 0; i < ctx->n_paths; i++) free(ctx->paths[i]);
   free(ctx->paths);
-  for (int i = 0; i < BREACH_SCRATCH_SLOTS; i++) free(ctx->scratch[i]);
+  for (size_t i = 0; i < ctx->n_scratch; i++) {
+    free(ctx->scratch[i].name);
+    free(ctx->scratch[i].data);
+  }
+  free(ctx->scratch);
   for (size_t i = 0; i < ctx->n_timers; i++) free(ctx->timers[i]);
   free(ctx->timers);
   if (ctx->sunctx) SUNContext_Free(&ctx->sunctx);
@@ -273,13 +282,18 @@ void breach_error_clear(breach_ctx *ctx)
 /* ------------------------------------------------------------------------ */
 /* Memory */
 
-void *breach_calloc(breach_ctx *ctx, size_t n, size_t size)
+void *breach_alloc(breach_ctx *ctx, size_t n, size_t size, const char *what)
 {
   void *p = calloc(n ? n : 1, size ? size : 1);
   if (!p)
-    BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "out of memory allocating %zu x %zu "
-                 "bytes", n, size);
+    BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "%s%sout of memory allocating %zu x "
+                 "%zu bytes", what ? what : "", what ? ": " : "", n, size);
   return p;
+}
+
+void *breach_calloc(breach_ctx *ctx, size_t n, size_t size)
+{
+  return breach_alloc(ctx, n, size, NULL);
 }
 
 void *breach_realloc(breach_ctx *ctx, void *p, size_t n, size_t size)
@@ -304,23 +318,38 @@ char *breach_strdup(breach_ctx *ctx, const char *s)
   return d;
 }
 
-void *breach_ctx_scratch(breach_ctx *ctx, int slot, size_t bytes)
+void *breach_scratch(breach_ctx *ctx, const char *name, size_t bytes)
 {
-  if (slot < 0 || slot >= BREACH_SCRATCH_SLOTS) {
-    BREACH_ERROR(ctx, BREACH_ERR_ARG, "scratch slot %d out of range", slot);
+  if (!name || !*name) {
+    BREACH_ERROR(ctx, BREACH_ERR_ARG, "scratch buffer without a name");
     return NULL;
   }
-  if (ctx->scratch_bytes[slot] < bytes) {
-    void *p = realloc(ctx->scratch[slot], bytes);
+  /* a handful of names per context: a linear search is the cheap one */
+  struct scratch_slot *slot = NULL;
+  for (size_t i = 0; i < ctx->n_scratch && !slot; i++)
+    if (strcmp(ctx->scratch[i].name, name) == 0) slot = &ctx->scratch[i];
+  if (!slot) {
+    struct scratch_slot *t = breach_realloc(ctx, ctx->scratch, ctx->n_scratch + 1,
+                                            sizeof *t);
+    if (!t) return NULL;
+    ctx->scratch = t;
+    char *copy = breach_strdup(ctx, name);
+    if (!copy) return NULL;
+    slot = &ctx->scratch[ctx->n_scratch++];
+    *slot = (struct scratch_slot){.name = copy};
+  }
+  if (bytes == 0) bytes = 1; /* a valid pointer for an empty batch */
+  if (slot->bytes < bytes) {
+    void *p = realloc(slot->data, bytes);
     if (!p) {
-      BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "out of memory (%zu bytes scratch)",
-                   bytes);
+      BREACH_ERROR(ctx, BREACH_ERR_NOMEM, "out of memory (%zu bytes of scratch "
+                   "'%s')", bytes, name);
       return NULL;
     }
-    ctx->scratch[slot] = p;
-    ctx->scratch_bytes[slot] = bytes;
+    slot->data = p;
+    slot->bytes = bytes;
   }
-  return ctx->scratch[slot];
+  return slot->data;
 }
 
 /* ------------------------------------------------------------------------ */

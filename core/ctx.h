@@ -19,10 +19,6 @@ void *breach_ctx_sunctx(breach_ctx *ctx);
 /* Threads set with breach_ctx_set_threads (0: OpenMP default). */
 int breach_ctx_threads(const breach_ctx *ctx);
 
-/* A reusable scratch buffer of at least `bytes`, owned by the context and
- * valid until the next call with the same slot (0..7).  NULL on OOM. */
-void *breach_ctx_scratch(breach_ctx *ctx, int slot, size_t bytes);
-
 /* Every timer, for the end-of-run report. */
 size_t breach_ctx_timer_count(const breach_ctx *ctx);
 breach_timer *breach_ctx_timer_at(breach_ctx *ctx, size_t i);
@@ -41,10 +37,5 @@ struct breach_physics_section;
 const struct breach_physics_section *breach_ctx_physics(const breach_ctx *ctx);
 void breach_ctx_set_physics(breach_ctx *ctx,
                             const struct breach_physics_section *physics);
-
-/* Allocation helpers that record BREACH_ERR_NOMEM in ctx. */
-void *breach_calloc(breach_ctx *ctx, size_t n, size_t size);
-void *breach_realloc(breach_ctx *ctx, void *p, size_t n, size_t size);
-char *breach_strdup(breach_ctx *ctx, const char *s);
 
 #endif

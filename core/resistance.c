@@ -18,8 +18,8 @@
  * speeds that matter in rockfill (mm/s and up) */
 #define FD_SPEED_FLOOR 1e-3
 
-/* The context scratch slot this file uses for temporary arrays. */
-#define RESISTANCE_SCRATCH_SLOT 7
+/* The context scratch buffer this file uses for temporary arrays. */
+#define RESISTANCE_SCRATCH "kernel/resistance"
 
 enum { TMP_DROP, TMP_SLOPE, TMP_SPEED_HI, TMP_SPEED_LO, TMP_DROP_HI,
        TMP_DROP_LO, TMP_COUNT };
@@ -144,8 +144,7 @@ int breach_resistance_eval_sized(const struct breach_instance *law,
 
   double *buf = NULL;
   if (!out->drop || (want_slope && !out->slope) || fd) {
-    buf = breach_ctx_scratch(ctx, RESISTANCE_SCRATCH_SLOT,
-                             TMP_COUNT * n * sizeof *buf);
+    buf = breach_scratch(ctx, RESISTANCE_SCRATCH, TMP_COUNT * n * sizeof *buf);
     if (!buf) return BREACH_ERR_NOMEM;
   }
   double *tmp[TMP_COUNT];

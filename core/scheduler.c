@@ -30,6 +30,8 @@
 #define CLOCK_KEY "scheduler/clock"
 #define MODULES_KEY "scheduler/modules"
 #define SCENE_HASH_KEY "scheduler/scene_hash"
+/* Context scratch buffer for the modules' clocks in checkpoints. */
+#define SCHEDULER_SCRATCH_CLOCKS "kernel/scheduler-clocks"
 
 static double next_output_time(const breach_run *run)
 {
@@ -412,7 +414,8 @@ int breach_run_checkpoint(breach_run *run, const char *path)
   if (!rc) rc = breach_checkpoint_put(cp, CLOCK_KEY, &run->clock, sizeof run->clock);
   if (!rc) rc = breach_checkpoint_put(cp, SCENE_HASH_KEY, &run->scene_hash,
                                       sizeof run->scene_hash);
-  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
+  struct module_clock *mc = breach_scratch(ctx, SCHEDULER_SCRATCH_CLOCKS,
+                                           (run->n_modules + 1) * sizeof *mc);
   if (!mc) rc = BREACH_ERR_NOMEM;
   for (size_t i = 0; !rc && i < run->n_modules; i++) {
     memset(&mc[i], 0, sizeof mc[i]);
@@ -462,7 +465,8 @@ int breach_run_restore(breach_run *run, const char *path)
   if (!rc && hash != run->scene_hash)
     breach_log(ctx, BREACH_LOG_WARN, "run", "the scene %s changed since the "
                "checkpoint %s was written", run->scene_path, path);
-  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
+  struct module_clock *mc = breach_scratch(ctx, SCHEDULER_SCRATCH_CLOCKS,
+                                           (run->n_modules + 1) * sizeof *mc);
   if (!mc) rc = rc ? rc : BREACH_ERR_NOMEM;
   bytes = run->n_modules * sizeof *mc;
   if (!rc) rc = breach_checkpoint_get(cp, MODULES_KEY, mc, &bytes);

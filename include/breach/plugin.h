@@ -602,6 +602,40 @@ BREACH_EXPORT int breach_field_check_finite(breach_ctx *ctx,
                                             breach_field *field, double t,
                                             const char *who);
 
+/* -- Memory and scratch (kernel services, since ABI 2.0) ------------------ */
+/* Zeroed memory for n items of `size` bytes, freed with free().  On
+ * failure: NULL, with BREACH_ERR_NOMEM recorded in ctx as "<what>: out of
+ * memory allocating n x size bytes" (what: the plugin instance's name, or
+ * what the memory is for; NULL: no prefix); the caller returns
+ * BREACH_ERR_NOMEM.  n or size 0 gives a valid one-byte block. */
+BREACH_EXPORT void *breach_alloc(breach_ctx *ctx, size_t n, size_t size,
+                                 const char *what);
+/* breach_alloc without a name in the message. */
+BREACH_EXPORT void *breach_calloc(breach_ctx *ctx, size_t n, size_t size);
+/* realloc of p to n items of `size` bytes (checked for overflow).  On
+ * failure: NULL, p untouched and still owned by the caller,
+ * BREACH_ERR_NOMEM recorded ("out of memory allocating n x size bytes" or
+ * "allocation of n x size bytes overflows"). */
+BREACH_EXPORT void *breach_realloc(breach_ctx *ctx, void *p, size_t n,
+                                   size_t size);
+/* A copy of s (NULL copies as ""), freed with free(); NULL with
+ * BREACH_ERR_NOMEM recorded on failure. */
+BREACH_EXPORT char *breach_strdup(breach_ctx *ctx, const char *s);
+/* A reusable buffer of at least `bytes` (aligned as malloc aligns), owned
+ * by the context and found by `name`: name it "<plugin>/<what>" (the
+ * kernel's are "kernel/...") so that no two users share one.  The buffer
+ * keeps its contents and address until the next call with the same name
+ * asks for more bytes (it only grows, so a time loop asking for the same
+ * sizes allocates nothing after its first step); freed with the context.
+ * A name's first use adds it to a small table in the context; a lookup is
+ * a string comparison per name in use, cheap, but a hot loop fetches its
+ * buffer once per batch, not per item.  Not thread-safe: call it outside
+ * parallel regions.  NULL on error: BREACH_ERR_ARG for a NULL or empty
+ * name, BREACH_ERR_NOMEM, recorded in ctx. */
+BREACH_EXPORT void *breach_scratch(breach_ctx *ctx, const char *name,
+                                   size_t bytes);
+/* -- end memory and scratch ----------------------------------------------- */
+
 /* ------------------------------------------------------------------------ */
 /* Kind `module`: a physics solver the scheduler advances.                   */
 

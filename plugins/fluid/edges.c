@@ -30,17 +30,17 @@ int fluid_edges_build(struct fluid *f)
   const breach_idx n = m->n_nodes;
   e->nnz = m->n2n_ptr[n];
   const size_t nnz = (size_t)e->nnz, dd = (size_t)d;
-  e->gij = calloc(nnz * dd, sizeof *e->gij);
-  e->gji = calloc(nnz * dd, sizeof *e->gji);
-  e->lap = calloc(nnz * dd * dd, sizeof *e->lap);
-  e->lsc = calloc(nnz, sizeof *e->lsc);
-  e->diag = calloc((size_t)n, sizeof *e->diag);
-  e->mass = calloc((size_t)n, sizeof *e->mass);
-  e->hmin = calloc((size_t)n, sizeof *e->hmin);
-  e->havg = calloc((size_t)n, sizeof *e->havg);
-  BREACH_CHECK(e->gij && e->gji && e->lap && e->lsc && e->diag && e->mass &&
-               e->hmin && e->havg, f->ctx, BREACH_ERR_NOMEM,
-               "%s: out of memory for the edge operators", f->name);
+  e->gij = breach_alloc(f->ctx, nnz * dd, sizeof *e->gij, f->name);
+  e->gji = breach_alloc(f->ctx, nnz * dd, sizeof *e->gji, f->name);
+  e->lap = breach_alloc(f->ctx, nnz * dd * dd, sizeof *e->lap, f->name);
+  e->lsc = breach_alloc(f->ctx, nnz, sizeof *e->lsc, f->name);
+  e->diag = breach_alloc(f->ctx, (size_t)n, sizeof *e->diag, f->name);
+  e->mass = breach_alloc(f->ctx, (size_t)n, sizeof *e->mass, f->name);
+  e->hmin = breach_alloc(f->ctx, (size_t)n, sizeof *e->hmin, f->name);
+  e->havg = breach_alloc(f->ctx, (size_t)n, sizeof *e->havg, f->name);
+  if (!(e->gij && e->gji && e->lap && e->lsc && e->diag && e->mass && e->hmin &&
+        e->havg))
+    return BREACH_ERR_NOMEM;
   int bad = 0;
 #pragma omp parallel for schedule(static) reduction(| : bad)
   for (breach_idx i = 0; i < n; i++) {

@@ -144,7 +144,7 @@ static int alloc_work(struct fluid *f)
   double **vec[] = {&f->ufix, &f->u0, &f->uk, &f->acc, &f->rhs, &f->pic,
                     &f->pip, &f->res_normal};
   for (size_t k = 0; k < sizeof vec / sizeof *vec; k++) {
-    *vec[k] = calloc(n * d, sizeof **vec[k]);
+    *vec[k] = breach_alloc(f->ctx, n * d, sizeof **vec[k], f->name);
     if (!*vec[k]) return BREACH_ERR_NOMEM;
   }
   double **sc[] = {&f->pfix, &f->por_n, &f->por_d, &f->por_s, &f->por_sec,
@@ -154,27 +154,29 @@ static int alloc_work(struct fluid *f)
                    &f->wall_area, &f->beta, &f->dp_last,
                    &f->res_level, &f->b_full, &f->bface_flux};
   for (size_t k = 0; k < sizeof sc / sizeof *sc; k++) {
-    *sc[k] = calloc(n, sizeof **sc[k]);
+    *sc[k] = breach_alloc(f->ctx, n, sizeof **sc[k], f->name);
     if (!*sc[k]) return BREACH_ERR_NOMEM;
   }
-  f->slip_basis = calloc(n * d * d, sizeof *f->slip_basis);
-  f->slip_k = calloc(n, sizeof *f->slip_k);
-  f->node_bc = calloc(n, 1);
-  f->pfixed = calloc(n, 1);
-  f->dfix = calloc(n, 1);
-  f->active = calloc(n, sizeof *f->active);
-  f->porous = calloc(n, sizeof *f->porous);
-  f->band = calloc(n, sizeof *f->band);
-  f->layer = calloc(n, sizeof *f->layer);
-  f->queue = calloc(n, sizeof *f->queue);
-  f->known = calloc(n, 1);
-  f->mark = calloc(n, 1);
-  f->free_rows = calloc(n, sizeof *f->free_rows);
-  f->all_rows = calloc(n, sizeof *f->all_rows);
-  f->cut_elems = calloc((size_t)f->mesh->n_elems, sizeof *f->cut_elems);
-  f->vol_el = calloc((size_t)f->mesh->n_elems, sizeof *f->vol_el);
-  f->set_time = calloc(n, sizeof *f->set_time);
-  f->eval_time = calloc(n, sizeof *f->eval_time);
+  f->slip_basis = breach_alloc(f->ctx, n * d * d, sizeof *f->slip_basis, f->name);
+  f->slip_k = breach_alloc(f->ctx, n, sizeof *f->slip_k, f->name);
+  f->node_bc = breach_alloc(f->ctx, n, 1, f->name);
+  f->pfixed = breach_alloc(f->ctx, n, 1, f->name);
+  f->dfix = breach_alloc(f->ctx, n, 1, f->name);
+  f->active = breach_alloc(f->ctx, n, sizeof *f->active, f->name);
+  f->porous = breach_alloc(f->ctx, n, sizeof *f->porous, f->name);
+  f->band = breach_alloc(f->ctx, n, sizeof *f->band, f->name);
+  f->layer = breach_alloc(f->ctx, n, sizeof *f->layer, f->name);
+  f->queue = breach_alloc(f->ctx, n, sizeof *f->queue, f->name);
+  f->known = breach_alloc(f->ctx, n, 1, f->name);
+  f->mark = breach_alloc(f->ctx, n, 1, f->name);
+  f->free_rows = breach_alloc(f->ctx, n, sizeof *f->free_rows, f->name);
+  f->all_rows = breach_alloc(f->ctx, n, sizeof *f->all_rows, f->name);
+  f->cut_elems = breach_alloc(f->ctx, (size_t)f->mesh->n_elems, sizeof *f->cut_elems,
+                              f->name);
+  f->vol_el = breach_alloc(f->ctx, (size_t)f->mesh->n_elems, sizeof *f->vol_el,
+                           f->name);
+  f->set_time = breach_alloc(f->ctx, n, sizeof *f->set_time, f->name);
+  f->eval_time = breach_alloc(f->ctx, n, sizeof *f->eval_time, f->name);
   if (!f->free_rows || !f->all_rows || !f->cut_elems || !f->vol_el || !f->set_time ||
       !f->eval_time)
     return BREACH_ERR_NOMEM;
@@ -224,8 +226,7 @@ static int fluid_start(void *state, double t0)
   f->f_n = breach_fields_find(fl, "porosity");
   f->f_d = breach_fields_find(fl, "diameter");
   f->f_us = breach_fields_find(fl, "rock_velocity");
-  BREACH_CHECK(alloc_work(f) == BREACH_OK, f->ctx, BREACH_ERR_NOMEM,
-               "%s: out of memory", f->name);
+  BREACH_CALL(alloc_work(f));
   BREACH_CALL(fluid_edges_build(f));
   if (f->own_materials)
     BREACH_CALL(fluid_materials_read(f, breach_param_node(prm, "materials")));
@@ -249,9 +250,9 @@ static int fluid_start(void *state, double t0)
                                            f->mesh->n2n, 1, &f->A));
   BREACH_CALL(breach_solver_create(f->ctx, BREACH_SOLVER_CHOLMOD, f->A,
                                    &f->solver));
-  f->a_full = calloc((size_t)f->A->row_ptr[f->n], sizeof *f->a_full);
-  BREACH_CHECK(f->a_full, f->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-               f->name);
+  f->a_full = breach_alloc(f->ctx, (size_t)f->A->row_ptr[f->n], sizeof *f->a_full,
+                           f->name);
+  if (!f->a_full) return BREACH_ERR_NOMEM;
   f->stored0 = fluid_water_volume(f, breach_field_data(f->f_phi, 0));
   char series[256];
   snprintf(series, sizeof series, "%s-volume", f->name);

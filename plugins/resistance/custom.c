@@ -94,8 +94,9 @@ static int custom_init(void *state, const struct breach_env *env)
   BREACH_CHECK(text && *text, ctx, BREACH_ERR_INPUT, "%s: custom: drop is "
                "empty", where);
   size_t len = strlen(text);
-  char *copy = malloc(len + 1); /* libmatheval takes a mutable string */
-  BREACH_CHECK(copy, ctx, BREACH_ERR_NOMEM, "custom: out of memory");
+  /* libmatheval takes a mutable string */
+  char *copy = breach_alloc(ctx, len + 1, 1, "custom");
+  if (!copy) return BREACH_ERR_NOMEM;
   memcpy(copy, text, len + 1);
   s->drop = evaluator_create(copy);
   free(copy);

@@ -208,9 +208,8 @@ static int region_node_distance(const struct pfem2 *s, double *d)
     breach_idx *faces = NULL;
     if (pass == 1) {
       if (nf == 0) return BREACH_OK;
-      faces = malloc(nf * (size_t)dim * sizeof *faces);
-      BREACH_CHECK(faces, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-                   s->env->name);
+      faces = breach_alloc(s->ctx, nf * (size_t)dim, sizeof *faces, s->env->name);
+      if (!faces) return BREACH_ERR_NOMEM;
     }
     size_t q = 0;
     for (breach_idx e = 0; e < m->n_elems; e++) {
@@ -666,20 +665,29 @@ int pfem2_particles_setup(struct pfem2 *s)
   s->refill_particles = 3 + 2 * dim;
   s->max_particles = 8 * dim;
   s->cap = m->n_elems * (breach_idx)s->max_particles;
-  s->lattice = calloc((size_t)(s->n_lattice * s->nv), sizeof *s->lattice);
-  s->elem_ptr = calloc((size_t)m->n_elems + 1, sizeof *s->elem_ptr);
-  s->elem_count = calloc((size_t)m->n_elems + 1, sizeof *s->elem_count);
-  s->scratch = calloc((size_t)s->cap * (size_t)(3 * dim + 2), sizeof *s->scratch);
-  s->elem_acc = calloc((size_t)m->n_elems * (size_t)(s->nv * PFEM2_MOMENTS(dim)),
-                       sizeof *s->elem_acc);
-  s->node_vel = calloc((size_t)m->n_nodes * (size_t)dim, sizeof *s->node_vel);
-  s->node_h = calloc((size_t)m->n_nodes, sizeof *s->node_h);
-  s->node_h_scratch = calloc((size_t)m->n_nodes, sizeof *s->node_h_scratch);
-  s->node_cut = calloc((size_t)m->n_nodes, 1);
-  s->cut_elems = calloc((size_t)m->n_elems + 1, sizeof *s->cut_elems);
-  BREACH_CHECK(s->cut_elems && s->node_cut && s->node_h_scratch && s->lattice && s->elem_ptr && s->elem_count && s->scratch &&
-               s->elem_acc && s->node_vel && s->node_h, s->ctx,
-               BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
+  s->lattice = breach_alloc(s->ctx, (size_t)(s->n_lattice * s->nv), sizeof *s->lattice,
+                            s->env->name);
+  s->elem_ptr = breach_alloc(s->ctx, (size_t)m->n_elems + 1, sizeof *s->elem_ptr,
+                             s->env->name);
+  s->elem_count = breach_alloc(s->ctx, (size_t)m->n_elems + 1, sizeof *s->elem_count,
+                               s->env->name);
+  s->scratch = breach_alloc(s->ctx, (size_t)s->cap * (size_t)(3 * dim + 2),
+                            sizeof *s->scratch, s->env->name);
+  s->elem_acc = breach_alloc(s->ctx,
+                             (size_t)m->n_elems * (size_t)(s->nv * PFEM2_MOMENTS(dim)),
+                             sizeof *s->elem_acc, s->env->name);
+  s->node_vel = breach_alloc(s->ctx, (size_t)m->n_nodes * (size_t)dim,
+                             sizeof *s->node_vel, s->env->name);
+  s->node_h = breach_alloc(s->ctx, (size_t)m->n_nodes, sizeof *s->node_h, s->env->name);
+  s->node_h_scratch = breach_alloc(s->ctx, (size_t)m->n_nodes,
+                                   sizeof *s->node_h_scratch, s->env->name);
+  s->node_cut = breach_alloc(s->ctx, (size_t)m->n_nodes, 1, s->env->name);
+  s->cut_elems = breach_alloc(s->ctx, (size_t)m->n_elems + 1, sizeof *s->cut_elems,
+                              s->env->name);
+  if (!(s->cut_elems && s->node_cut && s->node_h_scratch && s->lattice &&
+        s->elem_ptr && s->elem_count && s->scratch && s->elem_acc &&
+        s->node_vel && s->node_h))
+    return BREACH_ERR_NOMEM;
   pfem2_lattice_build(dim, level, s->lattice);
   for (breach_idx n = 0; n < m->n_nodes; n++) {
     double h = INFINITY;

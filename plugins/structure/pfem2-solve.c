@@ -454,19 +454,22 @@ static int region_build_margin(struct pfem2 *s, int margin)
     if (s->node_local[n] == 0) s->node_local[n] = nn++;
   s->reg_elems = ne;
   s->reg_nodes = nn;
-  s->node_global = malloc((size_t)nn * sizeof *s->node_global);
-  s->reg_conn = malloc((size_t)ne * (size_t)nv * sizeof *s->reg_conn);
-  s->reg_ptr = calloc((size_t)nn + 1, sizeof *s->reg_ptr);
-  s->diag_pos = malloc((size_t)nn * (size_t)(dim * dim) * sizeof *s->diag_pos);
-  s->lrhs = malloc((size_t)nn * (size_t)B * sizeof *s->lrhs);
-  s->fixed_step = malloc((size_t)nn * (size_t)B);
-  s->fixed_step_value = malloc((size_t)nn * (size_t)B * sizeof *s->fixed_step_value);
-  breach_idx *stamp = malloc((size_t)(nn > 0 ? nn : 1) * sizeof *stamp);
+  s->node_global = breach_alloc(s->ctx, (size_t)nn, sizeof *s->node_global,
+                                s->env->name);
+  s->reg_conn = breach_alloc(s->ctx, (size_t)ne * (size_t)nv, sizeof *s->reg_conn,
+                             s->env->name);
+  s->reg_ptr = breach_alloc(s->ctx, (size_t)nn + 1, sizeof *s->reg_ptr, s->env->name);
+  s->diag_pos = breach_alloc(s->ctx, (size_t)nn * (size_t)(dim * dim),
+                             sizeof *s->diag_pos, s->env->name);
+  s->lrhs = breach_alloc(s->ctx, (size_t)nn * (size_t)B, sizeof *s->lrhs, s->env->name);
+  s->fixed_step = breach_alloc(s->ctx, (size_t)nn * (size_t)B, 1, s->env->name);
+  s->fixed_step_value = breach_alloc(s->ctx, (size_t)nn * (size_t)B,
+                                     sizeof *s->fixed_step_value, s->env->name);
+  breach_idx *stamp = breach_alloc(s->ctx, (size_t)nn, sizeof *stamp, s->env->name);
   if (!(s->node_global && s->reg_conn && s->reg_ptr && s->diag_pos &&
         s->lrhs && s->fixed_step && s->fixed_step_value && stamp)) {
     free(stamp);
-    return BREACH_ERROR(s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-                        s->env->name);
+    return BREACH_ERR_NOMEM;
   }
   for (breach_idx n = 0; n < m->n_nodes; n++)
     if (s->node_local[n] >= 0) s->node_global[s->node_local[n]] = n;
@@ -506,12 +509,11 @@ static int region_build_margin(struct pfem2 *s, int margin)
       }
     }
     if (!pass) {
-      s->reg_adj = malloc((size_t)(s->reg_ptr[nn] > 0 ? s->reg_ptr[nn] : 1) *
-                          sizeof *s->reg_adj);
+      s->reg_adj = breach_alloc(s->ctx, (size_t)s->reg_ptr[nn], sizeof *s->reg_adj,
+                                s->env->name);
       if (!s->reg_adj) {
         free(stamp);
-        return BREACH_ERROR(s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-                            s->env->name);
+        return BREACH_ERR_NOMEM;
       }
     }
   }
@@ -545,8 +547,8 @@ static int region_build(struct pfem2 *s)
 int pfem2_solve_save(const struct pfem2 *s, breach_checkpoint *cp)
 {
   const breach_idx ne = s->mesh->n_elems;
-  unsigned char *mask = malloc((size_t)ne + 1);
-  BREACH_CHECK(mask, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
+  unsigned char *mask = breach_alloc(s->ctx, (size_t)ne + 1, 1, s->env->name);
+  if (!mask) return BREACH_ERR_NOMEM;
   for (breach_idx e = 0; e < ne; e++) mask[e] = s->elem_slot[e] >= 0;
   int rc = breach_checkpoint_put(cp, "region", mask, (size_t)ne);
   free(mask);
@@ -582,41 +584,51 @@ int pfem2_solve_setup(struct pfem2 *s)
   const struct breach_mesh *m = s->mesh;
   const int dim = s->dim, B = dim + 1;
   const size_t nd = (size_t)m->n_nodes * (size_t)B;
-  s->rhs = calloc(nd, sizeof *s->rhs);
-  s->sol = calloc(nd, sizeof *s->sol);
-  s->prev = calloc(nd, sizeof *s->prev);
-  s->fixed = calloc(nd, 1);
-  s->fixed_value = calloc(nd, sizeof *s->fixed_value);
-  s->slip_nn = calloc((size_t)m->n_nodes * (size_t)(dim * dim), sizeof *s->slip_nn);
-  s->node_local = malloc((size_t)m->n_nodes * sizeof *s->node_local);
-  s->elem_slot = malloc((size_t)m->n_elems * sizeof *s->elem_slot);
-  s->elem_mu = calloc((size_t)m->n_elems, sizeof *s->elem_mu);
-  s->law_elems = calloc((size_t)m->n_elems, sizeof *s->law_elems);
-  s->law_rate = calloc((size_t)m->n_elems, sizeof *s->law_rate);
-  s->law_pressure = calloc((size_t)m->n_elems, sizeof *s->law_pressure);
-  s->law_mu = calloc((size_t)m->n_elems, sizeof *s->law_mu);
+  s->rhs = breach_alloc(s->ctx, nd, sizeof *s->rhs, s->env->name);
+  s->sol = breach_alloc(s->ctx, nd, sizeof *s->sol, s->env->name);
+  s->prev = breach_alloc(s->ctx, nd, sizeof *s->prev, s->env->name);
+  s->fixed = breach_alloc(s->ctx, nd, 1, s->env->name);
+  s->fixed_value = breach_alloc(s->ctx, nd, sizeof *s->fixed_value, s->env->name);
+  s->slip_nn = breach_alloc(s->ctx, (size_t)m->n_nodes * (size_t)(dim * dim),
+                            sizeof *s->slip_nn, s->env->name);
+  s->node_local = breach_alloc(s->ctx, (size_t)m->n_nodes, sizeof *s->node_local,
+                               s->env->name);
+  s->elem_slot = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->elem_slot,
+                              s->env->name);
+  s->elem_mu = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->elem_mu,
+                            s->env->name);
+  s->law_elems = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->law_elems,
+                              s->env->name);
+  s->law_rate = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->law_rate,
+                             s->env->name);
+  s->law_pressure = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->law_pressure,
+                                 s->env->name);
+  s->law_mu = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->law_mu, s->env->name);
   const int depth_max = s->anderson_depth > s->retry_anderson_depth
                             ? s->anderson_depth : s->retry_anderson_depth;
   const size_t ring = (size_t)(depth_max > 0 ? depth_max : 1) * (size_t)m->n_elems;
-  s->aa_x = calloc((size_t)m->n_elems, sizeof *s->aa_x);
-  s->aa_f = calloc((size_t)m->n_elems, sizeof *s->aa_f);
-  s->aa_dx = calloc(ring, sizeof *s->aa_dx);
-  s->aa_df = calloc(ring, sizeof *s->aa_df);
-  s->node_weight = calloc((size_t)m->n_nodes, sizeof *s->node_weight);
-  s->elem_penr = calloc((size_t)m->n_elems, sizeof *s->elem_penr);
-  s->elem_active = calloc((size_t)m->n_elems, 1);
-  s->node_active = calloc((size_t)m->n_nodes, 1);
+  s->aa_x = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->aa_x, s->env->name);
+  s->aa_f = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->aa_f, s->env->name);
+  s->aa_dx = breach_alloc(s->ctx, ring, sizeof *s->aa_dx, s->env->name);
+  s->aa_df = breach_alloc(s->ctx, ring, sizeof *s->aa_df, s->env->name);
+  s->node_weight = breach_alloc(s->ctx, (size_t)m->n_nodes, sizeof *s->node_weight,
+                                s->env->name);
+  s->elem_penr = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->elem_penr,
+                              s->env->name);
+  s->elem_active = breach_alloc(s->ctx, (size_t)m->n_elems, 1, s->env->name);
+  s->node_active = breach_alloc(s->ctx, (size_t)m->n_nodes, 1, s->env->name);
   const size_t me = (size_t)s->nv * (size_t)B;
-  s->elem_K = malloc((size_t)PFEM2_ASSEMBLY_CHUNK * me * me * sizeof *s->elem_K);
-  s->elem_f = malloc((size_t)PFEM2_ASSEMBLY_CHUNK * me * sizeof *s->elem_f);
-  BREACH_CHECK(s->elem_K && s->elem_f, s->ctx, BREACH_ERR_NOMEM,
-               "%s: out of memory", s->env->name);
-  BREACH_CHECK(s->node_local && s->elem_slot && s->elem_active &&
-               s->node_active && s->elem_penr && s->rhs && s->sol && s->prev && s->fixed && s->fixed_value &&
-               s->slip_nn && s->elem_mu && s->law_elems &&
-               s->law_rate && s->law_pressure && s->law_mu && s->node_weight &&
-               s->aa_x && s->aa_f && s->aa_dx && s->aa_df,
-               s->ctx, BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
+  s->elem_K = breach_alloc(s->ctx, (size_t)PFEM2_ASSEMBLY_CHUNK * me * me,
+                           sizeof *s->elem_K, s->env->name);
+  s->elem_f = breach_alloc(s->ctx, (size_t)PFEM2_ASSEMBLY_CHUNK * me, sizeof *s->elem_f,
+                           s->env->name);
+  if (!(s->elem_K && s->elem_f)) return BREACH_ERR_NOMEM;
+  if (!(s->node_local && s->elem_slot && s->elem_active && s->node_active &&
+        s->elem_penr && s->rhs && s->sol && s->prev && s->fixed &&
+        s->fixed_value && s->slip_nn && s->elem_mu && s->law_elems &&
+        s->law_rate && s->law_pressure && s->law_mu && s->node_weight &&
+        s->aa_x && s->aa_f && s->aa_dx && s->aa_df))
+    return BREACH_ERR_NOMEM;
   for (breach_idx n = 0; n < m->n_nodes; n++) s->node_local[n] = -1;
   for (breach_idx e = 0; e < m->n_elems; e++) s->elem_slot[e] = -1;
   for (breach_idx e = 0; e < m->n_elems; e++)

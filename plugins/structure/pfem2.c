@@ -107,9 +107,9 @@ static int read_names(struct pfem2 *s, const breach_snode *n)
                BREACH_ERR_INPUT, "%s: %s: rockfill.regions must be a list of "
                "region names", breach_snode_where(n), s->env->name);
   s->n_rock_regions = breach_snode_size(n);
-  s->rock_tags = calloc(s->n_rock_regions + 1, sizeof *s->rock_tags);
-  BREACH_CHECK(s->rock_tags, s->ctx, BREACH_ERR_NOMEM,
-               "%s: out of memory", s->env->name);
+  s->rock_tags = breach_alloc(s->ctx, s->n_rock_regions + 1, sizeof *s->rock_tags,
+                              s->env->name);
+  if (!s->rock_tags) return BREACH_ERR_NOMEM;
   for (size_t i = 0; i < s->n_rock_regions; i++) {
     const breach_snode *r = breach_snode_at(n, i);
     const char *name = breach_snode_text(r);
@@ -144,9 +144,8 @@ static int read_rockfill(struct pfem2 *s)
   const breach_snode *polys = breach_snode_get(n, "polygons");
   size_t nb = boxes ? breach_snode_size(boxes) : 0;
   size_t np = polys ? breach_snode_size(polys) : 0;
-  s->shapes = calloc(nb + np + 1, sizeof *s->shapes);
-  BREACH_CHECK(s->shapes, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-               s->env->name);
+  s->shapes = breach_alloc(s->ctx, nb + np + 1, sizeof *s->shapes, s->env->name);
+  if (!s->shapes) return BREACH_ERR_NOMEM;
   for (size_t i = 0; i < nb; i++) {
     const breach_snode *b = breach_snode_at(boxes, i);
     struct pfem2_shape *sh = &s->shapes[s->n_shapes++];
@@ -171,9 +170,8 @@ static int read_rockfill(struct pfem2 *s)
     struct pfem2_shape *sh = &s->shapes[s->n_shapes++];
     sh->kind = PFEM2_SHAPE_POLYGON;
     sh->n_poly = breach_snode_size(p);
-    sh->poly = calloc(2 * sh->n_poly, sizeof *sh->poly);
-    BREACH_CHECK(sh->poly, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-                 s->env->name);
+    sh->poly = breach_alloc(s->ctx, 2 * sh->n_poly, sizeof *sh->poly, s->env->name);
+    if (!sh->poly) return BREACH_ERR_NOMEM;
     for (size_t k = 0; k < sh->n_poly; k++) {
       size_t len = 0;
       BREACH_CALL(breach_snode_doubles(s->ctx, breach_snode_at(p, k), "m",

@@ -99,9 +99,8 @@ static int decay_start(void *state, double t0)
   (void)t0;
   if (d->law) {
     const size_t n = (size_t)m->n_nodes;
-    d->law_buf = malloc(4 * n * sizeof *d->law_buf);
-    BREACH_CHECK(d->law_buf, d->env->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-                 d->env->name);
+    d->law_buf = breach_alloc(d->env->ctx, 4 * n, sizeof *d->law_buf, d->env->name);
+    if (!d->law_buf) return BREACH_ERR_NOMEM;
     for (size_t i = 0; i < n; i++) {
       d->law_buf[i] = DECAY_LAW_POROSITY;
       d->law_buf[n + i] = DECAY_LAW_DIAMETER;

@@ -4,6 +4,8 @@
 
 #include <breach/plugin.h>
 
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 struct captured {
@@ -24,6 +26,69 @@ static int fails_with_check(breach_ctx *ctx, int x)
   BREACH_CHECK(x > 0, ctx, BREACH_ERR_INPUT, "scene.yaml:3:7: x must be "
                "positive, got %d", x);
   return BREACH_OK;
+}
+
+/* Named scratch buffers: same name, same buffer while it is large enough;
+ * different names never share; growth keeps the contents; bad names are
+ * refused. */
+static void test_scratch(breach_ctx *ctx)
+{
+  double *a = breach_scratch(ctx, "test/a", 100 * sizeof(double));
+  T_CHECK(a != NULL);
+  for (int i = 0; i < 100; i++) a[i] = i;
+  T_CHECK(breach_scratch(ctx, "test/a", 10 * sizeof(double)) == a);
+  double *b = breach_scratch(ctx, "test/b", 100 * sizeof(double));
+  T_CHECK(b != NULL && b != a);
+  /* many names: the table grows, earlier buffers stay where they are */
+  char name[32];
+  for (int k = 0; k < 40; k++) {
+    snprintf(name, sizeof name, "test/many-%d", k);
+    T_CHECK(breach_scratch(ctx, name, 16) != NULL);
+  }
+  T_CHECK(breach_scratch(ctx, "test/b", 8) == b);
+  double *a2 = breach_scratch(ctx, "test/a", 100000 * sizeof(double));
+  T_CHECK(a2 != NULL);
+  T_CHECK(a2[99] == 99.0);
+  T_CHECK(breach_scratch(ctx, "test/a", 8) == a2);
+  T_CHECK(breach_scratch(ctx, "test/empty", 0) != NULL);
+  T_CHECK(breach_scratch(ctx, NULL, 8) == NULL);
+  T_CHECK(breach_error_code(ctx) == BREACH_ERR_ARG);
+  T_CHECK(breach_scratch(ctx, "", 8) == NULL);
+  breach_error_clear(ctx);
+}
+
+/* Allocation helpers: zeroed memory, a valid block for 0 items, failures
+ * recorded with what failed. */
+static void test_alloc(breach_ctx *ctx)
+{
+  unsigned char *p = breach_alloc(ctx, 64, 8, "test");
+  T_CHECK(p != NULL);
+  bool zero = true;
+  for (int i = 0; i < 64 * 8; i++) zero = zero && p[i] == 0;
+  T_CHECK(zero);
+  free(p);
+  p = breach_alloc(ctx, 0, 8, "test");
+  T_CHECK(p != NULL);
+  free(p);
+  double *q = breach_realloc(ctx, NULL, 4, sizeof *q);
+  T_CHECK(q != NULL);
+  T_CHECK(breach_realloc(ctx, q, SIZE_MAX / 2, sizeof *q) == NULL);
+  T_CHECK(breach_error_code(ctx) == BREACH_ERR_NOMEM);
+  T_CHECK(strstr(breach_error_message(ctx), "overflows") != NULL);
+  free(q);
+  breach_error_clear(ctx);
+  char *d = breach_strdup(ctx, "pfem2");
+  T_CHECK(d && strcmp(d, "pfem2") == 0);
+  free(d);
+  d = breach_strdup(ctx, NULL);
+  T_CHECK(d && *d == '\0');
+  free(d);
+#ifndef __SANITIZE_ADDRESS__ /* the sanitizer aborts on such a request */
+  T_CHECK(breach_alloc(ctx, SIZE_MAX / 2, 4, "pfem2 (test)") == NULL);
+  T_CHECK(breach_error_code(ctx) == BREACH_ERR_NOMEM);
+  T_CHECK(strstr(breach_error_message(ctx), "pfem2 (test): out of memory") != NULL);
+  breach_error_clear(ctx);
+#endif
 }
 
 int main(void)
@@ -73,11 +138,8 @@ int main(void)
   T_ERR(ctx, breach_ctx_set_log_spec(ctx, "verbose"), BREACH_ERR_ARG, "verbose");
   breach_ctx_set_log_sink(ctx, NULL, NULL);
 
-  double *s = breach_ctx_scratch(ctx, 0, 100 * sizeof(double));
-  T_CHECK(s != NULL);
-  T_CHECK(breach_ctx_scratch(ctx, 0, 10 * sizeof(double)) == s);
-  T_CHECK(breach_ctx_scratch(ctx, 9, 8) == NULL);
-  breach_error_clear(ctx);
+  test_scratch(ctx);
+  test_alloc(ctx);
 
   breach_timer *t = breach_timer_get(ctx, "test/phase");
   T_CHECK(t && breach_timer_get(ctx, "test/phase") == t);
