@@ -6,10 +6,10 @@
 core_sources = files(
   # context, registry, scheduler (ctx.c, registry.c, run.c, scheduler.c)
   'ctx.c', 'registry.c', 'run.c', 'scheduler.c',
-  # scene, parameters, units
-  'scene.c', 'params.c', 'units.c',
+  # scene, parameters, units, message helpers
+  'scene.c', 'params.c', 'units.c', 'message.c',
   # mesh
-  'mesh.c', 'mesh-topology.c', 'mesh-locate.c', 'mesh-quality.c',
+  'mesh.c', 'mesh-element.c', 'mesh-topology.c', 'mesh-locate.c', 'mesh-quality.c',
   'mesh-msh.c', 'mesh-mdpa.c', 'mesh-geometry.c',
   # fields and output
   'fields.c', 'output.c', 'checkpoint.c',

@@ -437,7 +437,7 @@ static int note_transfer_writes(breach_run *run, struct run_transfer *tr)
   breach_ctx *ctx = run->ctx;
   struct run_coupling *c = &run->coupling;
   size_t n_before = breach_fields_count(run->fields);
-  unsigned *access = breach_ctx_scratch(ctx, 0, (n_before + 1) * sizeof *access);
+  unsigned *access = breach_scratch(ctx, "kernel/run-transfer-access", (n_before + 1) * sizeof *access);
   if (!access) return BREACH_ERR_NOMEM;
   for (size_t f = 0; f < n_before; f++)
     access[f] = breach_field_access(breach_fields_at(run->fields, f));

@@ -80,6 +80,8 @@
 #define CLOCK_KEY "scheduler/clock"
 #define MODULES_KEY "scheduler/modules"
 #define SCENE_HASH_KEY "scheduler/scene_hash"
+/* Context scratch buffer for the modules' clocks in checkpoints. */
+#define SCHEDULER_SCRATCH_CLOCKS "kernel/scheduler-clocks"
 
 static double next_output_time(const breach_run *run)
 {
@@ -272,7 +274,7 @@ static int save_state(breach_run *run, breach_checkpoint *cp, bool clock)
   int rc = breach_checkpoint_save_fields(cp, run->fields);
   if (!rc && clock)
     rc = breach_checkpoint_put(cp, CLOCK_KEY, &run->clock, sizeof run->clock);
-  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
+  struct module_clock *mc = breach_scratch(ctx, SCHEDULER_SCRATCH_CLOCKS, (run->n_modules + 1) * sizeof *mc);
   if (!mc) rc = BREACH_ERR_NOMEM;
   for (size_t i = 0; !rc && clock && i < run->n_modules; i++) {
     memset(&mc[i], 0, sizeof mc[i]);
@@ -313,7 +315,7 @@ static int load_state(breach_run *run, breach_checkpoint *cp, bool clock,
   int rc = breach_checkpoint_load_fields(cp, run->fields);
   size_t bytes = sizeof run->clock;
   if (!rc && clock) rc = breach_checkpoint_get(cp, CLOCK_KEY, &run->clock, &bytes);
-  struct module_clock *mc = breach_ctx_scratch(ctx, 0, (run->n_modules + 1) * sizeof *mc);
+  struct module_clock *mc = breach_scratch(ctx, SCHEDULER_SCRATCH_CLOCKS, (run->n_modules + 1) * sizeof *mc);
   if (!mc) rc = rc ? rc : BREACH_ERR_NOMEM;
   bytes = run->n_modules * sizeof *mc;
   if (!rc && clock) rc = breach_checkpoint_get(cp, MODULES_KEY, mc, &bytes);
@@ -820,7 +822,7 @@ int breach_run_restore(breach_run *run, const char *path)
     bytes = sizeof n;
     snprintf(key, sizeof key, MARK_BYTES_KEY "%s", mod->name);
     rc = breach_checkpoint_get(cp, key, &n, &bytes);
-    void *image = rc ? NULL : breach_ctx_scratch(ctx, 1, (size_t)n + 1);
+    void *image = rc ? NULL : breach_scratch(ctx, "kernel/scheduler-checkpoint-image", (size_t)n + 1);
     if (!rc && !image) rc = BREACH_ERR_NOMEM;
     bytes = (size_t)n;
     snprintf(key, sizeof key, MARK_KEY "%s", mod->name);

@@ -212,12 +212,7 @@ struct breach_mesh;
 struct breach_param;
 struct breach_plugin;
 
-/* The candidate nearest to `word` by edit distance, or NULL when none is
- * close enough to be a plausible typo (for "did you mean" hints).  Returns
- * one of `candidates` (borrowed). */
-BREACH_EXPORT const char *breach_suggest(const char *word,
-                                         const char *const *candidates,
-                                         size_t n);
+/* breach_suggest, for "did you mean" hints, is in <breach/plugin.h>. */
 /* Factor f such that a value in unit `from` times f is in unit `to`
  * ("ms" -> "s": 1e-3).  Units are products of SI symbols with prefixes and
  * integer powers ("kg/m^3", "Pa s", "l/s", "deg", "1").  BREACH_ERR_INPUT

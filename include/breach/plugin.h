@@ -105,6 +105,25 @@ BREACH_EXPORT breach_idx breach_mesh_locate(const struct breach_mesh *mesh,
                                             const double *x, breach_idx hint,
                                             double *bary);
 
+/* -- Element geometry (kernel services, since ABI 2.0) -------------------- */
+/* Gradients of the dim + 1 linear shape functions of element e:
+ * grad[k * dim + d] = dN_k / dx_d [1/m] for local vertex k (the order of
+ * mesh->elem) and direction d, (dim + 1) * dim values written.  Returns
+ * the element's measure |det J| / dim! [m^dim] (area in 2D, volume in 3D),
+ * computed from the coordinates, not read from mesh->elem_volume.  No
+ * checks and no allocation: for hot loops; a degenerate element gives
+ * non-finite gradients and a zero measure. */
+BREACH_EXPORT double breach_mesh_gradients(const struct breach_mesh *mesh,
+                                           breach_idx e, double *grad);
+/* Barycentric coordinates of the point x (dim coordinates [m]) in element
+ * e: bary[k] (dim + 1 values, summing to 1) is the weight of local vertex
+ * k.  Any x: coordinates outside [0, 1] mean x is outside e.  No checks
+ * and no allocation, as breach_mesh_gradients. */
+BREACH_EXPORT void breach_mesh_barycentric(const struct breach_mesh *mesh,
+                                           breach_idx e, const double *x,
+                                           double *bary);
+/* -- end element geometry ------------------------------------------------- */
+
 /* ------------------------------------------------------------------------ */
 /* Fields: named arrays on nodes, elements or particles.                      */
 
@@ -291,6 +310,28 @@ BREACH_EXPORT const breach_snode *breach_param_node(const breach_params *p,
 /* Whether the scene gave the value (false: the default is used). */
 BREACH_EXPORT bool breach_param_given(const breach_params *p,
                                       const char *name);
+
+/* -- Messages (kernel services, since ABI 2.0) ---------------------------- */
+/* The candidate nearest to `word` for "did you mean '...'?", or NULL when
+ * none is within the distance threshold.  The distance is the optimal
+ * string alignment distance (insertions, deletions, substitutions and
+ * swaps of adjacent characters), case-insensitive; a candidate is within
+ * the threshold when its distance is at most 1 + (the longer length) / 4
+ * and below the shorter length (no suggestion replaces a whole word).
+ * Ties go to the earlier candidate; NULL candidates are skipped, and words
+ * or candidates longer than 64 bytes never match.  Returns one of the
+ * candidates' pointers (borrowed). */
+BREACH_EXPORT const char *breach_suggest(const char *word,
+                                         const char *const *candidates,
+                                         size_t n);
+/* Bytes breach_format_point needs for any point of up to 3 coordinates. */
+#define BREACH_POINT_TEXT_BYTES 64
+/* Write the point x (dim coordinates, %g each) as "(0.25, 1.5)" or
+ * "(0.25, 1.5, 2)" into buf of `size` bytes, for messages; truncated to
+ * fit, always terminated when size > 0.  Returns buf. */
+BREACH_EXPORT const char *breach_format_point(char *buf, size_t size,
+                                              const double *x, int dim);
+/* -- end messages --------------------------------------------------------- */
 
 /* ------------------------------------------------------------------------ */
 /* Plugin descriptor and the head of every method table.                     */
@@ -564,6 +605,40 @@ BREACH_EXPORT int breach_field_check_finite(breach_ctx *ctx,
                                             const struct breach_mesh *mesh,
                                             breach_field *field, double t,
                                             const char *who);
+
+/* -- Memory and scratch (kernel services, since ABI 2.0) ------------------ */
+/* Zeroed memory for n items of `size` bytes, freed with free().  On
+ * failure: NULL, with BREACH_ERR_NOMEM recorded in ctx as "<what>: out of
+ * memory allocating n x size bytes" (what: the plugin instance's name, or
+ * what the memory is for; NULL: no prefix); the caller returns
+ * BREACH_ERR_NOMEM.  n or size 0 gives a valid one-byte block. */
+BREACH_EXPORT void *breach_alloc(breach_ctx *ctx, size_t n, size_t size,
+                                 const char *what);
+/* breach_alloc without a name in the message. */
+BREACH_EXPORT void *breach_calloc(breach_ctx *ctx, size_t n, size_t size);
+/* realloc of p to n items of `size` bytes (checked for overflow).  On
+ * failure: NULL, p untouched and still owned by the caller,
+ * BREACH_ERR_NOMEM recorded ("out of memory allocating n x size bytes" or
+ * "allocation of n x size bytes overflows"). */
+BREACH_EXPORT void *breach_realloc(breach_ctx *ctx, void *p, size_t n,
+                                   size_t size);
+/* A copy of s (NULL copies as ""), freed with free(); NULL with
+ * BREACH_ERR_NOMEM recorded on failure. */
+BREACH_EXPORT char *breach_strdup(breach_ctx *ctx, const char *s);
+/* A reusable buffer of at least `bytes` (aligned as malloc aligns), owned
+ * by the context and found by `name`: name it "<plugin>/<what>" (the
+ * kernel's are "kernel/...") so that no two users share one.  The buffer
+ * keeps its contents and address until the next call with the same name
+ * asks for more bytes (it only grows, so a time loop asking for the same
+ * sizes allocates nothing after its first step); freed with the context.
+ * A name's first use adds it to a small table in the context; a lookup is
+ * a string comparison per name in use, cheap, but a hot loop fetches its
+ * buffer once per batch, not per item.  Not thread-safe: call it outside
+ * parallel regions.  NULL on error: BREACH_ERR_ARG for a NULL or empty
+ * name, BREACH_ERR_NOMEM, recorded in ctx. */
+BREACH_EXPORT void *breach_scratch(breach_ctx *ctx, const char *name,
+                                   size_t bytes);
+/* -- end memory and scratch ----------------------------------------------- */
 
 /* ------------------------------------------------------------------------ */
 /* Kind `module`: a physics solver the scheduler advances.                   */

@@ -8,44 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* From the inverse of the Jacobian of x -> (x1-x0, ...). */
-void fluid_element_gradients(const struct breach_mesh *m, breach_idx e,
-                              double *grad)
-{
-  const int d = m->dim, nv = d + 1;
-  const breach_idx *v = m->elem + (size_t)e * (size_t)nv;
-  const double *x0 = m->x + (size_t)v[0] * (size_t)d;
-  double J[FLUID_MAX_DIM][FLUID_MAX_DIM]; /* J[r][c] = x_{c+1}[r] - x_0[r] */
-  for (int c = 0; c < d; c++)
-    for (int r = 0; r < d; r++)
-      J[r][c] = m->x[(size_t)v[c + 1] * (size_t)d + (size_t)r] - x0[r];
-  double inv[FLUID_MAX_DIM][FLUID_MAX_DIM];
-  if (d == 2) {
-    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    inv[0][0] = J[1][1] / det;
-    inv[0][1] = -J[0][1] / det;
-    inv[1][0] = -J[1][0] / det;
-    inv[1][1] = J[0][0] / det;
-  } else {
-    double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-                 J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-                 J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-    for (int r = 0; r < 3; r++)
-      for (int c = 0; c < 3; c++) {
-        int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3,
-            c2 = (r + 2) % 3;
-        inv[r][c] = (J[r1][c1] * J[r2][c2] - J[r1][c2] * J[r2][c1]) / det;
-      }
-  }
-  /* row k of inv is grad N_{k+1}; grad N_0 = -sum */
-  for (int c = 0; c < d; c++) grad[c] = 0;
-  for (int k = 0; k < d; k++)
-    for (int c = 0; c < d; c++) {
-      grad[(size_t)(k + 1) * (size_t)d + (size_t)c] = inv[k][c];
-      grad[c] -= inv[k][c];
-    }
-}
-
 /* Position of column j in row i of the node graph (rows are sorted). */
 static breach_idx row_find(const struct breach_mesh *m, breach_idx i,
                            breach_idx j)
@@ -68,17 +30,17 @@ int fluid_edges_build(struct fluid *f)
   const breach_idx n = m->n_nodes;
   e->nnz = m->n2n_ptr[n];
   const size_t nnz = (size_t)e->nnz, dd = (size_t)d;
-  e->gij = calloc(nnz * dd, sizeof *e->gij);
-  e->gji = calloc(nnz * dd, sizeof *e->gji);
-  e->lap = calloc(nnz * dd * dd, sizeof *e->lap);
-  e->lsc = calloc(nnz, sizeof *e->lsc);
-  e->diag = calloc((size_t)n, sizeof *e->diag);
-  e->mass = calloc((size_t)n, sizeof *e->mass);
-  e->hmin = calloc((size_t)n, sizeof *e->hmin);
-  e->havg = calloc((size_t)n, sizeof *e->havg);
-  BREACH_CHECK(e->gij && e->gji && e->lap && e->lsc && e->diag && e->mass &&
-               e->hmin && e->havg, f->ctx, BREACH_ERR_NOMEM,
-               "%s: out of memory for the edge operators", f->name);
+  e->gij = breach_alloc(f->ctx, nnz * dd, sizeof *e->gij, f->name);
+  e->gji = breach_alloc(f->ctx, nnz * dd, sizeof *e->gji, f->name);
+  e->lap = breach_alloc(f->ctx, nnz * dd * dd, sizeof *e->lap, f->name);
+  e->lsc = breach_alloc(f->ctx, nnz, sizeof *e->lsc, f->name);
+  e->diag = breach_alloc(f->ctx, (size_t)n, sizeof *e->diag, f->name);
+  e->mass = breach_alloc(f->ctx, (size_t)n, sizeof *e->mass, f->name);
+  e->hmin = breach_alloc(f->ctx, (size_t)n, sizeof *e->hmin, f->name);
+  e->havg = breach_alloc(f->ctx, (size_t)n, sizeof *e->havg, f->name);
+  if (!(e->gij && e->gji && e->lap && e->lsc && e->diag && e->mass && e->hmin &&
+        e->havg))
+    return BREACH_ERR_NOMEM;
   int bad = 0;
 #pragma omp parallel for schedule(static) reduction(| : bad)
   for (breach_idx i = 0; i < n; i++) {
@@ -87,7 +49,7 @@ int fluid_edges_build(struct fluid *f)
     for (breach_idx q = m->n2e_ptr[i]; q < m->n2e_ptr[i + 1]; q++) {
       breach_idx el = m->n2e[q];
       const breach_idx *v = m->elem + (size_t)el * (size_t)nv;
-      fluid_element_gradients(m, el, grad);
+      breach_mesh_gradients(m, el, grad);
       double vol = m->elem_volume[el];
       int li = 0;
       while (li < nv && v[li] != i) li++;

@@ -279,7 +279,7 @@ void fluid_redistance(struct fluid *f, double *phi)
     }
     if (!neg || !pos) continue;
     double grad[(FLUID_MAX_DIM + 1) * FLUID_MAX_DIM], g[FLUID_MAX_DIM] = {0};
-    fluid_element_gradients(m, el, grad);
+    breach_mesh_gradients(m, el, grad);
     for (int k = 0; k < nv; k++)
       for (int a = 0; a < d; a++) g[a] += phi[v[k]] * grad[(size_t)k * (size_t)d + (size_t)a];
     double gn = 0;
@@ -514,12 +514,12 @@ int fluid_initial_read(struct fluid *f, const breach_snode *node)
         if (s <= 0) p[i] = fmax(p[i], f->rho * g * (bh[d - 1] - x[d - 1]));
         inside += s < 0;
       }
-      char centre[FLUID_POINT_BYTES];
+      char centre[BREACH_POINT_TEXT_BYTES];
       BREACH_CHECK(inside > 0, f->ctx, BREACH_ERR_INPUT, "%s: %s: initial "
                    "water box %zu, centre %s, holds no node of the mesh: it "
                    "lies outside the mesh or is smaller than an element",
                    breach_snode_where(b), f->name, k,
-                   fluid_point_text(centre, c, d));
+                   breach_format_point(centre, sizeof centre, c, d));
     }
   }
   return BREACH_OK;

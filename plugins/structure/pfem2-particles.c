@@ -39,59 +39,6 @@
  * spread over the element rather than along one edge. */
 #define REFILL_STRIDE 7
 
-
-double pfem2_gradients(const struct breach_mesh *m, breach_idx e, double *grad)
-{
-  const int dim = m->dim;
-  const breach_idx *c = elem_nodes(m, e);
-  const double *x0 = node_x(m, c[0]);
-  double J[3][3];
-  for (int k = 0; k < dim; k++)
-    for (int d = 0; d < dim; d++) J[d][k] = node_x(m, c[k + 1])[d] - x0[d];
-  double det, inv[3][3];
-  if (dim == 2) {
-    det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    inv[0][0] = J[1][1] / det;
-    inv[0][1] = -J[0][1] / det;
-    inv[1][0] = -J[1][0] / det;
-    inv[1][1] = J[0][0] / det;
-  } else {
-    det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-          J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-          J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) {
-        /* cofactor of J[j][i] over det: the adjugate's (i, j) entry */
-        int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
-        inv[i][j] = (J[r0][c0] * J[r1][c1] - J[r0][c1] * J[r1][c0]) / det;
-      }
-  }
-  /* row k of J^-1 is grad N_{k+1}; N_0 = 1 - sum */
-  for (int d = 0; d < dim; d++) grad[d] = 0;
-  for (int k = 0; k < dim; k++)
-    for (int d = 0; d < dim; d++) {
-      grad[(k + 1) * dim + d] = inv[k][d];
-      grad[d] -= inv[k][d];
-    }
-  return fabs(det) / (dim == 2 ? 2.0 : 6.0);
-}
-
-void pfem2_bary(const struct breach_mesh *m, breach_idx e, const double *x,
-                double *l)
-{
-  const int dim = m->dim;
-  double grad[PFEM2_MAX_NV * 3];
-  pfem2_gradients(m, e, grad);
-  const double *x0 = node_x(m, elem_nodes(m, e)[0]);
-  double sum = 0;
-  for (int k = 1; k <= dim; k++) {
-    l[k] = 0;
-    for (int d = 0; d < dim; d++) l[k] += grad[k * dim + d] * (x[d] - x0[d]);
-    sum += l[k];
-  }
-  l[0] = 1.0 - sum;
-}
-
 void pfem2_particles_view(struct pfem2 *s)
 {
   s->p.n = breach_fields_particle_count(s->env->fields);
@@ -261,9 +208,8 @@ static int region_node_distance(const struct pfem2 *s, double *d)
     breach_idx *faces = NULL;
     if (pass == 1) {
       if (nf == 0) return BREACH_OK;
-      faces = malloc(nf * (size_t)dim * sizeof *faces);
-      BREACH_CHECK(faces, s->ctx, BREACH_ERR_NOMEM, "%s: out of memory",
-                   s->env->name);
+      faces = breach_alloc(s->ctx, nf * (size_t)dim, sizeof *faces, s->env->name);
+      if (!faces) return BREACH_ERR_NOMEM;
     }
     size_t q = 0;
     for (breach_idx e = 0; e < m->n_elems; e++) {
@@ -488,7 +434,7 @@ static void new_particle(const struct pfem2 *s, breach_idx e, const double *x,
 {
   double l[PFEM2_MAX_NV], x0[3];
   breach_idx f = e;
-  pfem2_bary(s->mesh, e, x, l);
+  breach_mesh_barycentric(s->mesh, e, x, l);
   if (back > 0) {
     double u0[3];
     pfem2_interpolate(s, e, l, u, phase, false, u0);
@@ -496,7 +442,7 @@ static void new_particle(const struct pfem2 *s, breach_idx e, const double *x,
     breach_idx g = breach_mesh_locate(s->mesh, x0, e, NULL);
     if (g >= 0) {
       f = g;
-      pfem2_bary(s->mesh, f, x0, l);
+      breach_mesh_barycentric(s->mesh, f, x0, l);
     }
   }
   /* the level set itself, so that new particles keep it linear */
@@ -587,12 +533,11 @@ int pfem2_particles_check_empty(struct pfem2 *s, const double *phase, double t)
     double xc[3] = {0, 0, 0};
     for (int k = 0; k < s->nv; k++)
       for (int d = 0; d < s->dim; d++) xc[d] += node_x(m, c[k])[d] / s->nv;
-    char centre[96];
-    if (s->dim == 2) snprintf(centre, sizeof centre, "%g, %g", xc[0], xc[1]);
-    else snprintf(centre, sizeof centre, "%g, %g, %g", xc[0], xc[1], xc[2]);
-    return BREACH_ERROR(s->ctx, BREACH_ERR_SOLVER, "%s: element %ld (centre "
-                        "%s) lies in rockfill but holds no particle at t = %g "
-                        "s; set reseed: true", s->env->name, (long)e, centre, t);
+    char centre[BREACH_POINT_TEXT_BYTES];
+    return BREACH_ERROR(s->ctx, BREACH_ERR_SOLVER, "%s: element %ld, centred "
+                        "at %s, lies in rockfill but holds no particle at t = "
+                        "%g s; set reseed: true", s->env->name, (long)e,
+                        breach_format_point(centre, sizeof centre, xc, s->dim), t);
   }
   return BREACH_OK;
 }
@@ -654,7 +599,7 @@ void pfem2_particles_project(struct pfem2 *s, double *node_vel,
     for (breach_idx i = s->elem_ptr[e]; i < s->elem_ptr[e + 1]; i++) {
       double l[PFEM2_MAX_NV], f[4];
       const double *x = p->x + (size_t)i * (size_t)dim;
-      pfem2_bary(m, e, x, l);
+      breach_mesh_barycentric(m, e, x, l);
       f[0] = p->phase[i];
       for (int d = 0; d < dim; d++) f[1 + d] = p->v[(size_t)i * (size_t)dim + (size_t)d];
       for (int k = 0; k < nv; k++) {
@@ -720,20 +665,29 @@ int pfem2_particles_setup(struct pfem2 *s)
   s->refill_particles = 3 + 2 * dim;
   s->max_particles = 8 * dim;
   s->cap = m->n_elems * (breach_idx)s->max_particles;
-  s->lattice = calloc((size_t)(s->n_lattice * s->nv), sizeof *s->lattice);
-  s->elem_ptr = calloc((size_t)m->n_elems + 1, sizeof *s->elem_ptr);
-  s->elem_count = calloc((size_t)m->n_elems + 1, sizeof *s->elem_count);
-  s->scratch = calloc((size_t)s->cap * (size_t)(3 * dim + 2), sizeof *s->scratch);
-  s->elem_acc = calloc((size_t)m->n_elems * (size_t)(s->nv * PFEM2_MOMENTS(dim)),
-                       sizeof *s->elem_acc);
-  s->node_vel = calloc((size_t)m->n_nodes * (size_t)dim, sizeof *s->node_vel);
-  s->node_h = calloc((size_t)m->n_nodes, sizeof *s->node_h);
-  s->node_h_scratch = calloc((size_t)m->n_nodes, sizeof *s->node_h_scratch);
-  s->node_cut = calloc((size_t)m->n_nodes, 1);
-  s->cut_elems = calloc((size_t)m->n_elems + 1, sizeof *s->cut_elems);
-  BREACH_CHECK(s->cut_elems && s->node_cut && s->node_h_scratch && s->lattice && s->elem_ptr && s->elem_count && s->scratch &&
-               s->elem_acc && s->node_vel && s->node_h, s->ctx,
-               BREACH_ERR_NOMEM, "%s: out of memory", s->env->name);
+  s->lattice = breach_alloc(s->ctx, (size_t)(s->n_lattice * s->nv), sizeof *s->lattice,
+                            s->env->name);
+  s->elem_ptr = breach_alloc(s->ctx, (size_t)m->n_elems + 1, sizeof *s->elem_ptr,
+                             s->env->name);
+  s->elem_count = breach_alloc(s->ctx, (size_t)m->n_elems + 1, sizeof *s->elem_count,
+                               s->env->name);
+  s->scratch = breach_alloc(s->ctx, (size_t)s->cap * (size_t)(3 * dim + 2),
+                            sizeof *s->scratch, s->env->name);
+  s->elem_acc = breach_alloc(s->ctx,
+                             (size_t)m->n_elems * (size_t)(s->nv * PFEM2_MOMENTS(dim)),
+                             sizeof *s->elem_acc, s->env->name);
+  s->node_vel = breach_alloc(s->ctx, (size_t)m->n_nodes * (size_t)dim,
+                             sizeof *s->node_vel, s->env->name);
+  s->node_h = breach_alloc(s->ctx, (size_t)m->n_nodes, sizeof *s->node_h, s->env->name);
+  s->node_h_scratch = breach_alloc(s->ctx, (size_t)m->n_nodes,
+                                   sizeof *s->node_h_scratch, s->env->name);
+  s->node_cut = breach_alloc(s->ctx, (size_t)m->n_nodes, 1, s->env->name);
+  s->cut_elems = breach_alloc(s->ctx, (size_t)m->n_elems + 1, sizeof *s->cut_elems,
+                              s->env->name);
+  if (!(s->cut_elems && s->node_cut && s->node_h_scratch && s->lattice &&
+        s->elem_ptr && s->elem_count && s->scratch && s->elem_acc &&
+        s->node_vel && s->node_h))
+    return BREACH_ERR_NOMEM;
   pfem2_lattice_build(dim, level, s->lattice);
   for (breach_idx n = 0; n < m->n_nodes; n++) {
     double h = INFINITY;
@@ -771,7 +725,7 @@ void pfem2_particles_update(struct pfem2 *s, const double *u_new,
       double l[PFEM2_MAX_NV], un[3], uo[3];
       double *v = p->v + (size_t)i * (size_t)dim;
       const bool rock = p->phase[i] < 0;
-      pfem2_bary(m, e, p->x + (size_t)i * (size_t)dim, l);
+      breach_mesh_barycentric(m, e, p->x + (size_t)i * (size_t)dim, l);
       pfem2_interpolate(s, e, l, u_new, phase, rock, un);
       pfem2_interpolate(s, e, l, u_old, phase, rock, uo);
       for (int d = 0; d < dim; d++)

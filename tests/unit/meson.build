@@ -16,12 +16,14 @@ unit_tests += {
   'scene-yaml' : files('scene-yaml.c'),
   'scene-params' : files('scene-params.c'),
   'units' : files('units.c'),
+  'message' : files('message.c'),
 }
 
 # mesh
 unit_tests += {
   'mesh-topology' : files('mesh-topology.c'),
   'mesh-locate' : files('mesh-locate.c'),
+  'mesh-element' : files('mesh-element.c'),
   'mesh-msh' : files('mesh-msh.c'),
   'mesh-mdpa' : files('mesh-mdpa.c'),
   'mesh-geometry' : files('mesh-geometry.c'),
