@@ -23,6 +23,11 @@ verify_tests += {
   'fluid-dam-b1' : files('fluid-dam-b1.c'),
 }
 
+# the template module
+verify_tests += {
+  'template-diffusion' : files('template-diffusion.c'),
+}
+
 # structure: constitutive laws
 verify_tests += {
   'bingham-poiseuille' : files('bingham-poiseuille.c'),
