@@ -8,8 +8,6 @@ tools_sources = files(
   'plot.c', 'plot-draw.c', 'plot-results.c', 'plot-field.c', 'plot-chart.c',
   # the HTML report and the run's side files (scene copy, timers)
   'report.c',
-  # allocation helpers
-  'tools.c',
 )
 
 tools_deps = [m_dep, hdf5_dep, cairo_dep]

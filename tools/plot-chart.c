@@ -83,7 +83,7 @@ static int split_header(breach_ctx *ctx, struct breach_csv *csv, char *line)
   for (char *p = line; *p; p++) n += *p == ',';
   BREACH_CHECK(n <= CSV_COLS_MAX, ctx, BREACH_ERR_INPUT, "%s: more than %d "
                "columns", csv->path, CSV_COLS_MAX);
-  csv->names = tool_calloc(ctx, n, sizeof *csv->names);
+  csv->names = breach_calloc(ctx, n, sizeof *csv->names);
   if (!csv->names) return BREACH_ERR_NOMEM;
   csv->n_cols = n;
   char *p = line;
@@ -93,7 +93,7 @@ static int split_header(breach_ctx *ctx, struct breach_csv *csv, char *line)
     while (*p == ' ' || *p == '\t') p++;
     size_t len = strlen(p);
     while (len && strchr(" \t\r\n", p[len - 1])) p[--len] = '\0';
-    csv->names[i] = tool_strdup(ctx, p);
+    csv->names[i] = breach_strdup(ctx, p);
     if (!csv->names[i]) return BREACH_ERR_NOMEM;
     p = end ? end + 1 : p + len;
   }
@@ -102,13 +102,13 @@ static int split_header(breach_ctx *ctx, struct breach_csv *csv, char *line)
 
 static int numbered_header(breach_ctx *ctx, struct breach_csv *csv, size_t n)
 {
-  csv->names = tool_calloc(ctx, n, sizeof *csv->names);
+  csv->names = breach_calloc(ctx, n, sizeof *csv->names);
   if (!csv->names) return BREACH_ERR_NOMEM;
   csv->n_cols = n;
   for (size_t i = 0; i < n; i++) {
     char name[24];
     snprintf(name, sizeof name, "%zu", i + 1);
-    csv->names[i] = tool_strdup(ctx, name);
+    csv->names[i] = breach_strdup(ctx, name);
     if (!csv->names[i]) return BREACH_ERR_NOMEM;
   }
   return BREACH_OK;
@@ -128,7 +128,7 @@ static int read_impl(breach_ctx *ctx, FILE *f, struct breach_csv *csv)
     while (*p == ' ' || *p == '\t') p++;
     if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0') continue;
     size_t n = 0, max = csv->n_cols ? csv->n_cols : 1;
-    if (!vals) vals = tool_calloc(ctx, CSV_COLS_MAX, sizeof *vals);
+    if (!vals) vals = breach_calloc(ctx, CSV_COLS_MAX, sizeof *vals);
     if (!vals) {
       rc = BREACH_ERR_NOMEM;
       break;
@@ -152,7 +152,7 @@ static int read_impl(breach_ctx *ctx, FILE *f, struct breach_csv *csv)
     }
     if (csv->n_rows == rows_cap) {
       rows_cap = rows_cap ? 2 * rows_cap : 256;
-      double *q = tool_realloc(ctx, rows, rows_cap * csv->n_cols, sizeof *q);
+      double *q = breach_realloc(ctx, rows, rows_cap * csv->n_cols, sizeof *q);
       if (!q) {
         rc = BREACH_ERR_NOMEM;
         break;
@@ -169,7 +169,7 @@ static int read_impl(breach_ctx *ctx, FILE *f, struct breach_csv *csv)
   if (!rc && !csv->names)
     rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: no header and no data", csv->path);
   if (!rc) {
-    csv->v = tool_calloc(ctx, csv->n_rows * csv->n_cols + 1, sizeof *csv->v);
+    csv->v = breach_calloc(ctx, csv->n_rows * csv->n_cols + 1, sizeof *csv->v);
     if (!csv->v) rc = BREACH_ERR_NOMEM;
     for (size_t i = 0; !rc && i < csv->n_rows; i++)
       for (size_t c = 0; c < csv->n_cols; c++)
@@ -182,7 +182,7 @@ static int read_impl(breach_ctx *ctx, FILE *f, struct breach_csv *csv)
 int breach_csv_read(breach_ctx *ctx, const char *path, struct breach_csv *csv)
 {
   memset(csv, 0, sizeof *csv);
-  csv->path = tool_strdup(ctx, path);
+  csv->path = breach_strdup(ctx, path);
   if (!csv->path) return BREACH_ERR_NOMEM;
   FILE *f = fopen(path, "r");
   if (!f) {
@@ -817,7 +817,7 @@ int breach_plot_series_chart(breach_ctx *ctx, breach_results *r, const char *dir
   BREACH_CALL(csv_path(ctx, dir, "series", name, path, sizeof path));
   struct breach_csv csv;
   BREACH_CALL(breach_csv_read(ctx, path, &csv));
-  struct chart_data *d = tool_calloc(ctx, 1, sizeof *d);
+  struct chart_data *d = breach_calloc(ctx, 1, sizeof *d);
   int rc = d ? series_impl(ctx, r, &csv, d, name, xcol, ycols, refs, n_refs,
                            width, image)
              : BREACH_ERR_NOMEM;
@@ -884,7 +884,7 @@ static int probe_layout(breach_ctx *ctx, const struct breach_csv *csv,
 static double *owned(breach_ctx *ctx, struct chart_data *d, size_t n)
 {
   if (d->n_owned == sizeof d->owned / sizeof d->owned[0]) return NULL;
-  double *p = tool_calloc(ctx, n ? n : 1, sizeof *p);
+  double *p = breach_calloc(ctx, n ? n : 1, sizeof *p);
   if (p) d->owned[d->n_owned++] = p;
   return p;
 }
@@ -1052,7 +1052,7 @@ int breach_plot_probe_chart(breach_ctx *ctx, breach_results *r, const char *dir,
   BREACH_CALL(csv_path(ctx, dir, "probe", name, path, sizeof path));
   struct breach_csv csv;
   BREACH_CALL(breach_csv_read(ctx, path, &csv));
-  struct chart_data *d = tool_calloc(ctx, 1, sizeof *d);
+  struct chart_data *d = breach_calloc(ctx, 1, sizeof *d);
   int rc = d ? probe_impl(ctx, r, &csv, d, dir, name, xcol, ycols, point,
                           time_set, t, refs, n_refs, width, image, frame)
              : BREACH_ERR_NOMEM;

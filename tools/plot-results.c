@@ -146,7 +146,7 @@ static int read_doubles(breach_results *r, hid_t loc, const char *name,
                         (unsigned long long)dims[0], expect_rows);
   }
   size_t n = (size_t)dims[0] * (size_t)(rank == 2 ? dims[1] : 1);
-  double *v = tool_calloc(r->ctx, n ? n : 1, sizeof *v);
+  double *v = breach_calloc(r->ctx, n ? n : 1, sizeof *v);
   if (!v) {
     H5Dclose(ds);
     return BREACH_ERR_NOMEM;
@@ -284,9 +284,9 @@ static int build_slice(breach_results *r, const double *xyz, const breach_idx *t
   for (size_t i = 0; i < nn; i++)
     if (fabs(xyz[3 * i + ax] - value) < nudge) value += 2 * nudge;
   /* crossing edges, then the slice triangles */
-  breach_idx *edges = tool_calloc(ctx, 8 * ne + 2, sizeof *edges);
-  breach_idx *tris = tool_calloc(ctx, 6 * ne + 1, sizeof *tris);
-  breach_idx *parent = tool_calloc(ctx, 2 * ne + 1, sizeof *parent);
+  breach_idx *edges = breach_calloc(ctx, 8 * ne + 2, sizeof *edges);
+  breach_idx *tris = breach_calloc(ctx, 6 * ne + 1, sizeof *tris);
+  breach_idx *parent = breach_calloc(ctx, 2 * ne + 1, sizeof *parent);
   int rc = edges && tris && parent ? BREACH_OK : BREACH_ERR_NOMEM;
   size_t n_edges = 0, n_tris = 0;
   for (size_t e = 0; !rc && e < ne; e++) {
@@ -313,9 +313,9 @@ static int build_slice(breach_results *r, const double *xyz, const breach_idx *t
     rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "--slice %c=%g cuts no element",
                       "xyz"[ax], r->slice_value);
   if (!rc) {
-    r->slice_a = tool_calloc(ctx, n_unique, sizeof *r->slice_a);
-    r->slice_b = tool_calloc(ctx, n_unique, sizeof *r->slice_b);
-    r->slice_w = tool_calloc(ctx, n_unique, sizeof *r->slice_w);
+    r->slice_a = breach_calloc(ctx, n_unique, sizeof *r->slice_a);
+    r->slice_b = breach_calloc(ctx, n_unique, sizeof *r->slice_b);
+    r->slice_w = breach_calloc(ctx, n_unique, sizeof *r->slice_w);
     if (!r->slice_a || !r->slice_b || !r->slice_w) rc = BREACH_ERR_NOMEM;
   }
   for (size_t i = 0; !rc && i < n_unique; i++) {
@@ -382,7 +382,7 @@ static int read_slice(breach_results *r)
   int rc = cols == 3 ? topology_rows(r, &ne)
                      : BREACH_ERROR(r->ctx, BREACH_ERR_INPUT, "%s: "
                                     "/mesh/coordinates is not n x 3", r->path);
-  breach_idx *tet = rc ? NULL : tool_calloc(r->ctx, 4 * ne + 1, sizeof *tet);
+  breach_idx *tet = rc ? NULL : breach_calloc(r->ctx, 4 * ne + 1, sizeof *tet);
   if (!rc && !tet) rc = BREACH_ERR_NOMEM;
   if (!rc) {
     hid_t ds = H5Dopen2(r->file, "mesh/topology", H5P_DEFAULT);
@@ -471,7 +471,7 @@ static int read_steps(breach_results *r)
     return h5_fail(r, "the output steps");
   BREACH_CHECK(r->n_steps > 0, r->ctx, BREACH_ERR_INPUT, "%s holds no output "
                "time yet", r->path);
-  r->times = tool_calloc(r->ctx, r->n_steps, sizeof *r->times);
+  r->times = breach_calloc(r->ctx, r->n_steps, sizeof *r->times);
   if (!r->times) return BREACH_ERR_NOMEM;
   for (size_t k = 0; k < r->n_steps; k++) {
     hid_t g = H5Gopen2(r->file, r->groups[k], H5P_DEFAULT);
@@ -492,7 +492,7 @@ static int open_impl(breach_results *r, const char *dir)
   BREACH_CHECK(S_ISDIR(st.st_mode), ctx, BREACH_ERR_INPUT, "'%s' is not a run "
                "directory", dir);
   size_t len = strlen(dir) + sizeof "/run.h5";
-  r->path = tool_calloc(ctx, len, 1);
+  r->path = breach_calloc(ctx, len, 1);
   if (!r->path) return BREACH_ERR_NOMEM;
   snprintf(r->path, len, "%s/run.h5", dir);
   BREACH_CHECK(stat(r->path, &st) == 0, ctx, BREACH_ERR_IO, "%s: %s (not the "
@@ -520,7 +520,7 @@ int breach_results_open_slice(breach_ctx *ctx, const char *dir, int axis,
                               double value, breach_results **out)
 {
   *out = NULL;
-  breach_results *r = tool_calloc(ctx, 1, sizeof *r);
+  breach_results *r = breach_calloc(ctx, 1, sizeof *r);
   if (!r) return BREACH_ERR_NOMEM;
   r->ctx = ctx;
   r->slice_axis = axis;
@@ -703,7 +703,7 @@ static int slice_field(breach_results *r, struct breach_result_field *f)
   const struct breach_mesh *m = r->mesh;
   size_t nc = (size_t)f->ncomp;
   size_t n = f->location == BREACH_LOC_NODE ? (size_t)m->n_nodes : (size_t)m->n_elems;
-  double *v = tool_calloc(r->ctx, n * nc + 1, sizeof *v);
+  double *v = breach_calloc(r->ctx, n * nc + 1, sizeof *v);
   if (!v) {
     free(f->values);
     f->values = NULL;

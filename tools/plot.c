@@ -216,7 +216,7 @@ static int plot_fields(breach_ctx *ctx, breach_results *r, struct plot_args *a,
     return write_field_image(ctx, r, step, &a->field, out);
   }
   /* one colour bar for the whole sequence */
-  size_t *steps = tool_calloc(ctx, n, sizeof *steps);
+  size_t *steps = breach_calloc(ctx, n, sizeof *steps);
   if (!steps) return BREACH_ERR_NOMEM;
   for (size_t k = 0; k < n; k++) steps[k] = k;
   struct breach_field_plot opt = a->field;

@@ -11,13 +11,6 @@
 #include <breach/plugin.h>
 
 /* ------------------------------------------------------------------------ */
-/* Allocation that records BREACH_ERR_NOMEM in ctx (tools.c) */
-
-void *tool_calloc(breach_ctx *ctx, size_t n, size_t size);
-void *tool_realloc(breach_ctx *ctx, void *p, size_t n, size_t size);
-char *tool_strdup(breach_ctx *ctx, const char *s);
-
-/* ------------------------------------------------------------------------ */
 /* Colour maps */
 
 enum breach_cmap {

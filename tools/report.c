@@ -182,13 +182,13 @@ static int list_csv(breach_ctx *ctx, const char *dir, const char *prefix,
     if (len <= plen + 4 || strncmp(e->d_name, prefix, plen) != 0 ||
         strcmp(e->d_name + len - 4, ".csv") != 0)
       continue;
-    char **p = tool_realloc(ctx, *names, *n + 1, sizeof *p);
+    char **p = breach_realloc(ctx, *names, *n + 1, sizeof *p);
     if (!p) {
       rc = BREACH_ERR_NOMEM;
       break;
     }
     *names = p;
-    p[*n] = tool_calloc(ctx, len - plen - 3, 1);
+    p[*n] = breach_calloc(ctx, len - plen - 3, 1);
     if (!p[*n]) {
       rc = BREACH_ERR_NOMEM;
       break;
