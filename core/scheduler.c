@@ -38,7 +38,9 @@
  * the time gone back to is taken anew there.
  *
  * Coupling iterations (scene section `coupling`, iterations > 1).  The
- * iterate is every field a transfer writes and no module writes.  After
+ * iterate is every field a transfer writes that a sweep reads before its
+ * writer runs (a field read only after its writer ran is recomputed
+ * within the sweep).  After
  * the step's start is saved (fields, modules' and transfers' save) the step
  * is swept: modules and transfers as above.  The residual is the 2-norm of
  * (new - old) over the 2-norm of new, over all iterate values (the
@@ -406,6 +408,40 @@ static int undo_cycle(breach_run *run, int i, double t_new, const char *why)
 
 /* ------------------------------------------------------------------------ */
 /* Coupling iterations */
+
+/* Position of a module or transfer in a sweep (modules in order, each
+ * followed by its transfers), or -1. */
+static long sweep_position(const breach_run *run, const char *name)
+{
+  long pos = 0;
+  for (size_t i = 0; i < run->n_modules; i++) {
+    if (strcmp(run->modules[i].name, name) == 0) return pos;
+    pos++;
+    for (size_t k = 0; k < run->n_transfers; k++) {
+      if (run->transfers[k].after != (int)i) continue;
+      if (strcmp(run->transfers[k].name, name) == 0) return pos;
+      pos++;
+    }
+  }
+  return -1;
+}
+
+/* Whether some plugin reads the field in a sweep before (or as) its writer
+ * runs, so that the sweep starts from the previous sweep's value. */
+static bool lagged(const breach_run *run, const breach_field *f)
+{
+  const char *writer = breach_field_writer(f);
+  long p = writer ? sweep_position(run, writer) : -1;
+  for (size_t k = 0; k < breach_field_declaration_count(f); k++) {
+    const char *who;
+    unsigned access;
+    breach_field_declaration(f, k, &who, &access);
+    if (!(access & BREACH_FIELD_READ)) continue;
+    long q = sweep_position(run, who);
+    if (q >= 0 && q <= p) return true;
+  }
+  return false;
+}
 
 static void iterate_read(struct run_coupling *c, double *to)
 {
@@ -867,9 +903,17 @@ int breach_run_prepare(breach_run *run)
   struct run_coupling *c = &run->coupling;
   if (c->iterations <= 1) return BREACH_OK;
   const breach_snode *where = breach_param_node(c->params, "iterations");
+  /* the iterate is what a sweep reads before it writes it: a field read
+   * only after its writer ran is recomputed within the sweep, and counting
+   * it would blur the residual Aitken's factor is formed from */
+  size_t kept = 0;
+  for (size_t f = 0; f < c->n_fields; f++)
+    if (lagged(run, c->fields[f])) c->fields[kept++] = c->fields[f];
+  c->n_fields = kept;
   BREACH_CHECK(c->n_fields > 0, ctx, BREACH_ERR_INPUT, "%s: coupling."
-               "iterations = %ld, but no transfer writes a field no module "
-               "writes: there is nothing to iterate on",
+               "iterations = %ld, but no transfer writes a field that a "
+               "module or transfer reads before it: there is nothing to "
+               "iterate on",
                breach_snode_where(where), c->iterations);
   c->n_values = 0;
   for (size_t f = 0; f < c->n_fields; f++) {
