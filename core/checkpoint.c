@@ -764,6 +764,19 @@ int breach_checkpoint_memory_set_image(breach_checkpoint *cp, const void *image,
   return BREACH_OK;
 }
 
+bool breach_snapshot_next(const breach_checkpoint *cp, size_t *cursor,
+                          const char **key, const void **data, size_t *bytes)
+{
+  if (!cp->memory || *cursor >= cp->used) return false;
+  struct mem_header h;
+  memcpy(&h, cp->arena + *cursor, sizeof h);
+  *key = (const char *)(cp->arena + *cursor + sizeof h);
+  *data = cp->arena + *cursor + sizeof h + mem_pad(h.key_bytes);
+  *bytes = h.data_bytes;
+  *cursor += sizeof h + mem_pad(h.key_bytes) + mem_pad(h.data_bytes);
+  return true;
+}
+
 static int mem_put(breach_checkpoint *cp, const char *key, const void *data,
                    size_t bytes)
 {

@@ -149,13 +149,20 @@ struct breach_run {
   volatile sig_atomic_t interrupted;
   bool progress_line_open;
 
+  /* test hooks (breach_run_reject_next, breach_run_inject_nan), one-shot:
+   * the pending rejection, the instance after which a NaN is written and
+   * where; `hooked` marks an attempt rejected by one of them */
+  bool hook_reject;
+  const char *hook_nan_who;
+  breach_field *hook_nan_field;
+  breach_idx hook_nan_entity;
+  bool hooked;
+
   /* the program's hooks (breach_run_options version 2) */
   void *hook_user;
   int (*on_finish)(void *user, breach_run *run, const char *dir, double wall_s);
 };
 
-/* Write a checkpoint of the whole run to `path`. */
-int breach_run_checkpoint(breach_run *run, const char *path);
 /* Scheduler set-up once the fields exist (core/scheduler.c): the modules'
  * cycle snapshots and the coupling buffers, allocated here so that the
  * time loop allocates nothing. */

@@ -61,6 +61,7 @@
 #include "run.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -76,6 +77,10 @@
 /* Wall time between progress updates on a terminal / in a log [s]. */
 #define PROGRESS_LINE_PERIOD 0.25
 #define PROGRESS_LOG_PERIOD 10.0
+
+/* Bytes a snapshot arena starts with besides the fields' own: clocks and
+ * module blobs of a small run fit, larger ones grow it once at set-up. */
+#define MARK_RESERVE_EXTRA 65536
 
 #define CLOCK_KEY "scheduler/clock"
 #define MODULES_KEY "scheduler/modules"
@@ -200,6 +205,18 @@ static int report_failure(breach_run *run, int rc, const char *who, double t)
   return rc < 0 ? rc : BREACH_ERR_SOLVER;
 }
 
+/* breach_run_inject_nan's NaN, once `who` advanced or applied. */
+static void inject_nan_if_due(breach_run *run, const char *who)
+{
+  if (!run->hook_nan_who || strcmp(run->hook_nan_who, who) != 0) return;
+  breach_field *f = run->hook_nan_field;
+  run->hook_nan_who = NULL;
+  run->hooked = true;
+  if (run->hook_nan_entity >= breach_field_count(f)) return;
+  breach_field_data(f, 0)[(size_t)run->hook_nan_entity *
+                          (size_t)breach_field_ncomp(f)] = NAN;
+}
+
 /* One sweep of the step [t, t + dt]: every module due, each followed by its
  * transfers.  cycle_end: sub-cycled modules finish their cycle in this
  * step.  Returns 0, BREACH_RETRY (with the reason in `why` and in *who the
@@ -224,6 +241,7 @@ static int sweep(breach_run *run, double dt, bool cycle_end, char *why,
         return BREACH_RETRY;
       }
       if (rc < 0) return report_failure(run, rc, mod->name, mod->t_last);
+      inject_nan_if_due(run, mod->name);
       for (size_t f = 0; f < breach_fields_count(run->fields); f++) {
         breach_field *field = breach_fields_at(run->fields, f);
         if (!(breach_field_access(field) & BREACH_FIELD_WRITE)) continue;
@@ -247,9 +265,30 @@ static int sweep(breach_run *run, double dt, bool cycle_end, char *why,
         return BREACH_RETRY;
       }
       if (rc < 0) return report_failure(run, rc, tr->name, run->clock.t);
+      inject_nan_if_due(run, tr->name);
+      /* what a transfer writes is checked as a module's output is, before
+       * the next module reads it */
+      for (size_t f = 0; f < breach_fields_count(run->fields); f++) {
+        breach_field *field = breach_fields_at(run->fields, f);
+        const char *writer = breach_field_writer(field);
+        if (!writer || strcmp(writer, tr->name) != 0) continue;
+        rc = breach_field_check_finite(ctx, run->mesh, field, t_new, tr->name);
+        if (rc) {
+          snprintf(why, why_size, "%s", breach_error_message(ctx));
+          breach_error_clear(ctx);
+          return BREACH_RETRY;
+        }
+      }
     }
   }
   *who = -1;
+  if (run->hook_reject) {
+    run->hook_reject = false;
+    run->hooked = true;
+    snprintf(why, why_size, "step from t = %g s rejected on request "
+             "(breach_run_reject_next)", run->clock.t);
+    return BREACH_RETRY;
+  }
   return BREACH_OK;
 }
 
@@ -691,6 +730,7 @@ static int step(breach_run *run)
     int who = -1;
     int rc = attempt(run, dt_try, t_new == t_stop, why, sizeof why, &who);
     if (rc == 0) {
+      run->hooked = false; /* a NaN injected and not trapped shows in the state */
       BREACH_CALL(accept(run, t_new));
       /* a step cut short by an output time does not limit the next one */
       run->clock.dt_prev = t_new == t_stop && dt_try < dt ? dt : dt_try;
@@ -700,6 +740,14 @@ static int step(breach_run *run)
     if (rc < 0) return rc;
     breach_error_clear(ctx);
     run->clock.rejected++;
+    if (run->hooked) {
+      /* a test hook's rejection: back to the step's start, and the caller
+       * looks at the state before any retry */
+      run->hooked = false;
+      run->hook_nan_who = NULL;
+      BREACH_CALL(rollback(run));
+      return BREACH_ERROR(ctx, BREACH_RETRY, "%s", why);
+    }
     if (who >= 0 && run->modules[who].mark && run->modules[who].advanced) {
       /* a sub-cycled module rejected its cycle: back to the cycle's start */
       BREACH_CALL(breach_fields_rollback(run->fields));
@@ -716,9 +764,96 @@ static int step(breach_run *run)
   }
 }
 
+/* OpenMP threads for the plugins' loops: the context's count, when set. */
+static void apply_threads(const breach_run *run)
+{
+  if (breach_ctx_threads(run->ctx) > 0) omp_set_num_threads(breach_ctx_threads(run->ctx));
+}
+
+/* One turn of the time loop: a step, then what falls due. */
+static int turn(breach_run *run)
+{
+  int rc = step(run);
+  if (!rc) rc = write_output_if_due(run, run->clock.t >= run->t_end);
+  if (!rc) rc = checkpoint_if_due(run);
+  return rc;
+}
+
+int breach_run_step(breach_run *run)
+{
+  if (run->clock.t >= run->t_end) return BREACH_OK;
+  apply_threads(run);
+  return turn(run);
+}
+
+void breach_run_reject_next(breach_run *run) { run->hook_reject = true; }
+
+int breach_run_inject_nan(breach_run *run, const char *who, const char **field,
+                          breach_idx *entity)
+{
+  breach_ctx *ctx = run->ctx;
+  const char *name = NULL;
+  for (size_t i = 0; i < run->n_modules && !name; i++)
+    if (strcmp(run->modules[i].name, who) == 0) name = run->modules[i].name;
+  for (size_t k = 0; k < run->n_transfers && !name; k++)
+    if (strcmp(run->transfers[k].name, who) == 0) name = run->transfers[k].name;
+  BREACH_CHECK(name, ctx, BREACH_ERR_INPUT, "the run has no module or "
+               "transfer '%s'", who);
+  for (size_t f = 0; f < breach_fields_count(run->fields); f++) {
+    breach_field *fd = breach_fields_at(run->fields, f);
+    const char *writer = breach_field_writer(fd);
+    if (!writer || strcmp(writer, name) != 0 || breach_field_count(fd) == 0)
+      continue;
+    run->hook_nan_who = name;
+    run->hook_nan_field = fd;
+    run->hook_nan_entity = breach_field_count(fd) / 2;
+    *field = breach_field_name(fd);
+    *entity = run->hook_nan_entity;
+    return BREACH_OK;
+  }
+  return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "'%s' writes no field with "
+                      "values", who);
+}
+
+int breach_run_snapshot(breach_run *run, breach_checkpoint **snap)
+{
+  BREACH_CALL(breach_checkpoint_memory_create(
+      run->ctx, "snapshot", breach_fields_bytes(run->fields) + MARK_RESERVE_EXTRA,
+      snap));
+  int rc = save_state(run, *snap, true);
+  if (rc) breach_checkpoint_close(snap);
+  return rc;
+}
+
+void breach_run_snapshot_destroy(breach_checkpoint **snap)
+{
+  breach_checkpoint_close(snap);
+}
+
+bool breach_run_field_restored(const breach_run *run, const char *name)
+{
+  breach_field *f = breach_fields_find(run->fields, name);
+  return f && (breach_field_restored(f) || breach_field_history(f) > 0);
+}
+
+const char *breach_run_instance_of(const breach_run *run, int kind,
+                                   const char *plugin)
+{
+  if (kind == BREACH_KIND_MODULE)
+    for (size_t i = 0; i < run->n_modules; i++)
+      if (strcmp(run->modules[i].inst->plugin->name, plugin) == 0)
+        return run->modules[i].name;
+  if (kind == BREACH_KIND_TRANSFER)
+    for (size_t k = 0; k < run->n_transfers; k++)
+      if (strcmp(run->transfers[k].inst->plugin->name, plugin) == 0)
+        return run->transfers[k].name;
+  return NULL;
+}
+
 int breach_run_execute(breach_run *run)
 {
   breach_ctx *ctx = run->ctx;
+  apply_threads(run);
   run->wall_start = breach_wtime();
   run->wall_last_ckpt = run->wall_start;
   run->wall_last_progress = run->wall_start;
@@ -737,9 +872,7 @@ int breach_run_execute(breach_run *run)
                           run->ckpt_path);
       return rc;
     }
-    rc = step(run);
-    if (!rc) rc = write_output_if_due(run, run->clock.t >= run->t_end);
-    if (!rc) rc = checkpoint_if_due(run);
+    rc = turn(run);
   }
   end_progress_line(run);
   if (rc) {
@@ -838,9 +971,6 @@ int breach_run_restore(breach_run *run, const char *path)
 /* ------------------------------------------------------------------------ */
 /* Set-up */
 
-/* Bytes a snapshot arena starts with besides the fields' own: clocks and
- * module blobs of a small run fit, larger ones grow it once at set-up. */
-#define MARK_RESERVE_EXTRA 65536
 
 int breach_run_prepare(breach_run *run)
 {

@@ -296,6 +296,60 @@ BREACH_EXPORT const struct breach_param *breach_run_coupling_schema(void);
  * breach_run_options). */
 BREACH_EXPORT const breach_scene *breach_run_scene(const breach_run *run);
 
+/* ------------------------------------------------------------------------ */
+/* Stepping and inspecting a run: what `breach conformance` (tools/cli.c)   */
+/* and tests use to check a plugin's rollback, restart, error trapping and   */
+/* thread independence from outside the kernel.                             */
+
+typedef struct breach_checkpoint breach_checkpoint;
+
+/* One scheduler step with its retries, then the output and checkpoint that
+ * fall due, exactly as one turn of breach_run_execute's loop (the output at
+ * the start time, which execute writes first, is not written).  Does
+ * nothing at the end time.  BREACH_RETRY: a step rejected by
+ * breach_run_reject_next or breach_run_inject_nan was rolled back and not
+ * retried; the context's message says why. */
+BREACH_EXPORT int breach_run_step(breach_run *run);
+/* Test hook: the next attempt of breach_run_step advances every module due
+ * and applies their transfers, then is rejected as if a module had rejected
+ * it: the run rolls back to the step's start and breach_run_step returns
+ * BREACH_RETRY.  One-shot. */
+BREACH_EXPORT void breach_run_reject_next(breach_run *run);
+/* Test hook: in the next attempt, right after module or transfer `who` (an
+ * instance name of the scene) advanced or applied, one value of the first
+ * field it writes becomes NaN, before the kernel's finite check.  *field
+ * (borrowed from the run) and *entity receive where.  When the kernel traps
+ * it, the attempt is rolled back and breach_run_step returns BREACH_RETRY
+ * with the trap's message.  BREACH_ERR_INPUT when `who` is not in the run
+ * or writes no field with values.  One-shot. */
+BREACH_EXPORT int breach_run_inject_nan(breach_run *run, const char *who,
+                                        const char **field, breach_idx *entity);
+/* Write a checkpoint of the whole run to `path` (HDF5), as
+ * checkpoint.every does; breach_run_options.restart continues from it. */
+BREACH_EXPORT int breach_run_checkpoint(breach_run *run, const char *path);
+/* An in-memory snapshot of everything a checkpoint holds (the scheduler's
+ * clock, every field with all its history slots, every module's and
+ * transfer's save()).  Free it with breach_run_snapshot_destroy. */
+BREACH_EXPORT int breach_run_snapshot(breach_run *run, breach_checkpoint **snap);
+BREACH_EXPORT void breach_run_snapshot_destroy(breach_checkpoint **snap);
+/* The entries of a snapshot in the order saved: start with *cursor = 0;
+ * returns false after the last.  Keys: "scheduler/...", "fields/NAME/SLOT"
+ * (the doubles of history slot SLOT), "module/NAME/KEY" and
+ * "transfer/NAME/KEY" (what the plugin's save() put).  Borrowed from the
+ * snapshot. */
+BREACH_EXPORT bool breach_snapshot_next(const breach_checkpoint *snap,
+                                        size_t *cursor, const char **key,
+                                        const void **data, size_t *bytes);
+/* Whether a step's rollback restores field `name` of the run (STATE
+ * fields, fields with history, fields a plugin writes unless its writer
+ * recomputes them and nobody else reads them). */
+BREACH_EXPORT bool breach_run_field_restored(const breach_run *run,
+                                             const char *name);
+/* The scene name of the first module or transfer instance of plugin
+ * `plugin` of kind `kind`, or NULL when the run has none (borrowed). */
+BREACH_EXPORT const char *breach_run_instance_of(const breach_run *run,
+                                                 int kind, const char *plugin);
+
 /* End of the additions for tools. */
 /* ======================================================================== */
 
