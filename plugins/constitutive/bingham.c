@@ -83,6 +83,7 @@ static const struct breach_plugin bingham_plugin = {
              "with exp(-m rate) (Papanastasiou)",
   .params = bingham_params,
   .methods = &bingham_methods,
+  .example = "{viscosity: 1, yield_stress: 0.2, regularisation: 1000}",
 };
 
 BREACH_PLUGIN_DEFINE(bingham_plugin)

@@ -160,6 +160,9 @@ static const struct breach_plugin mu_of_i_plugin = {
              "regularised at rest as visco-rigid",
   .params = mu_of_i_params,
   .methods = &mu_of_i_methods,
+  .example = "{viscosity: 0.01, friction_deg: 25, friction_limit_deg: 35, "
+             "inertial_number: 0.3, diameter: 0.05, grain_density: 2650, "
+             "regularisation: 1000}",
 };
 
 BREACH_PLUGIN_DEFINE(mu_of_i_plugin)

@@ -65,6 +65,7 @@ static const struct breach_plugin newtonian_plugin = {
   .summary = "Newtonian material, constant viscosity",
   .params = newtonian_params,
   .methods = &newtonian_methods,
+  .example = "{viscosity: 2.5}",
 };
 
 BREACH_PLUGIN_DEFINE(newtonian_plugin)

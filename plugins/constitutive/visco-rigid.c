@@ -109,6 +109,8 @@ static const struct breach_plugin visco_rigid_plugin = {
              "regularised with exp(-m rate) (thesis eq. 2.23-2.27)",
   .params = visco_rigid_params,
   .methods = &visco_rigid_methods,
+  .example = "{viscosity: 10, friction_deg: 40, regularisation: 1000, "
+             "cohesion: 50}",
 };
 
 BREACH_PLUGIN_DEFINE(visco_rigid_plugin)

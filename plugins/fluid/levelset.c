@@ -412,6 +412,30 @@ static const struct breach_module_methods fluid_methods = {
   .report = fluid_report,
 };
 
+/* The conformance driver's scene (`breach conformance`). */
+static const char fluid_example[] =
+    "# water falling from a box in a tank: every part of the step (free\n"
+    "# surface, dry layers, re-distancing) runs within a few steps; the Cholesky\n"
+    "# factor is renewed every step, since a factor kept across steps is state\n"
+    "# outside the checkpoint and a restart would then differ in round-off\n"
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 2\n"
+    "    size: 0.2\n"
+    "    polygons:\n"
+    "      - {region: box, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}\n"
+    "    boundaries:\n"
+    "      - {name: walls, from: [0, 0], to: [1, 0]}\n"
+    "time: {end: 1, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - plugin: fluid-levelset\n"
+    "    params:\n"
+    "      initial: {boxes: [{min: [0, 0], max: [0.5, 0.6]}]}\n"
+    "      boundaries: [{name: walls, type: slip}]\n"
+    "      redistance_every: 2\n"
+    "      refactor_iterations: 0\n";
+
 static const struct breach_plugin fluid_plugin = {
   .abi = BREACH_ABI,
   .version = 1u << 16,
@@ -421,6 +445,7 @@ static const struct breach_plugin fluid_plugin = {
              "fractional step with a level set (thesis eq. 2.16)",
   .params = fluid_params,
   .methods = &fluid_methods,
+  .example = fluid_example,
 };
 
 BREACH_PLUGIN_DEFINE(fluid_plugin)

@@ -156,6 +156,7 @@ static const struct breach_plugin custom_plugin = {
   .summary = "A law given as an expression of n, D, u, rho, mu in the scene",
   .params = custom_params,
   .methods = &custom_methods,
+  .example = "{drop: \"150*mu*(1-n)^2/(n^3*D^2)*u + 1.75*rho*(1-n)/(n^3*D)*u^2\"}",
 };
 
 BREACH_PLUGIN_DEFINE(custom_plugin)

@@ -74,6 +74,7 @@ static const struct breach_plugin exponential_plugin = {
   .summary = "Exponential law gamma |u|^eta (thesis eq. 2.6)",
   .params = exponential_params,
   .methods = &exponential_methods,
+  .example = "{gamma: 4.0e4, eta: 1.85}",
 };
 
 BREACH_PLUGIN_DEFINE(exponential_plugin)

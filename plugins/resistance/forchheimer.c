@@ -116,6 +116,7 @@ static const struct breach_plugin forchheimer_plugin = {
              "coefficients (thesis eq. 2.5)",
   .params = forchheimer_params,
   .methods = &forchheimer_methods,
+  .example = "{alpha: 2.0e3, beta: 3.0e4}",
 };
 
 BREACH_PLUGIN_DEFINE(forchheimer_plugin)

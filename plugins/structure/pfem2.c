@@ -682,6 +682,33 @@ static const struct breach_module_methods pfem2_methods = {
   .report = pfem2_report,
 };
 
+/* The conformance driver's scene (`breach conformance`). */
+static const char pfem2_example[] =
+    "# a block of rockfill collapsing in a box (examples/settlement, coarse)\n"
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 2\n"
+    "    size: 0.1\n"
+    "    polygons:\n"
+    "      - {region: box, points: [[0, 0], [1, 0], [1, 0.5], [0, 0.5]]}\n"
+    "    boundaries:\n"
+    "      - {name: floor, from: [0, 0], to: [1, 0]}\n"
+    "      - {name: sides, from: [0, 0], to: [0, 0.5]}\n"
+    "      - {name: sides, from: [1, 0], to: [1, 0.5]}\n"
+    "      - {name: top, from: [0, 0.5], to: [1, 0.5]}\n"
+    "time: {end: 1, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - plugin: pfem2\n"
+    "    params:\n"
+    "      rockfill: {boxes: [{min: [0, 0], max: [0.4, 0.3]}]}\n"
+    "      constitutive: {law: visco-rigid, viscosity: 0.01 Pa s, friction_deg: 30}\n"
+    "      boundaries:\n"
+    "        - {name: floor, type: noslip}\n"
+    "        - {name: sides, type: slip}\n"
+    "        - {name: top, type: pressure, value: 0 Pa}\n"
+    "      tolerance: 1e-2\n";
+
 static const struct breach_plugin pfem2_plugin = {
   .abi = BREACH_ABI,
   .version = 1u << 16,
@@ -691,6 +718,7 @@ static const struct breach_plugin pfem2_plugin = {
              "(PFEM-2), visco-rigid through a constitutive law",
   .params = pfem2_params,
   .methods = &pfem2_methods,
+  .example = pfem2_example,
 };
 
 BREACH_PLUGIN_DEFINE(pfem2_plugin)

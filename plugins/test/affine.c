@@ -72,6 +72,23 @@ static const struct breach_transfer_methods affine_methods = {
   .apply = affine_apply,
 };
 
+/* The conformance driver's scene (`breach conformance`). */
+static const char affine_example[] =
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 2\n"
+    "    size: 0.25\n"
+    "    polygons:\n"
+    "      - {region: box, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}\n"
+    "time: {end: 1, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - plugin: test-decay\n"
+    "    params: {slope: 1.0}\n"
+    "transfers:\n"
+    "  - plugin: test-affine\n"
+    "    params: {from: decay_u, to: decay_v, a: 0.5, b: 0.25}\n";
+
 static const struct breach_plugin affine_plugin = {
   .abi = BREACH_ABI,
   .version = 1u << 16,
@@ -81,6 +98,7 @@ static const struct breach_plugin affine_plugin = {
              "known fixed point",
   .params = affine_params,
   .methods = &affine_methods,
+  .example = affine_example,
 };
 
 BREACH_PLUGIN_DEFINE(affine_plugin)

@@ -32,9 +32,12 @@ struct decay {
   double t_accepted;      /* [s] end of the last accepted step */
   const struct breach_instance *law; /* optional resistance law */
   double *law_buf;        /* porosity, diameter, speed, drop per node */
-  long advances;          /* attempted advances, kept across checkpoints */
   long accepted;
   bool nan_done;
+  /* Attempted advances: a count of work done, outside save/load (as the
+   * scheduler's own counters survive a rewind), so that a rejected attempt
+   * leaves the saved state as it was. */
+  long advances;
   /* Deliberately outside save/load: a snapshot restore must not bring the
    * injected rejection back, or a retried cycle would fail forever. */
   bool reject_done;
@@ -195,8 +198,8 @@ static int decay_motion(void *state, double *speed)
 static int decay_save(void *state, breach_checkpoint *cp)
 {
   const struct decay *d = state;
-  long counters[2] = {d->advances, d->accepted};
-  BREACH_CALL(breach_checkpoint_put(cp, "counters", counters, sizeof counters));
+  BREACH_CALL(breach_checkpoint_put(cp, "accepted", &d->accepted,
+                                    sizeof d->accepted));
   BREACH_CALL(breach_checkpoint_put(cp, "t_accepted", &d->t_accepted,
                                     sizeof d->t_accepted));
   return breach_checkpoint_put(cp, "nan_done", &d->nan_done, sizeof d->nan_done);
@@ -205,11 +208,8 @@ static int decay_save(void *state, breach_checkpoint *cp)
 static int decay_load(void *state, breach_checkpoint *cp)
 {
   struct decay *d = state;
-  long counters[2];
-  size_t bytes = sizeof counters;
-  BREACH_CALL(breach_checkpoint_get(cp, "counters", counters, &bytes));
-  d->advances = counters[0];
-  d->accepted = counters[1];
+  size_t bytes = sizeof d->accepted;
+  BREACH_CALL(breach_checkpoint_get(cp, "accepted", &d->accepted, &bytes));
   bytes = sizeof d->t_accepted;
   BREACH_CALL(breach_checkpoint_get(cp, "t_accepted", &d->t_accepted, &bytes));
   bytes = sizeof d->nan_done;
@@ -242,6 +242,20 @@ static const struct breach_module_methods decay_methods = {
   .motion = decay_motion,
 };
 
+/* The conformance driver's scene (`breach conformance`). */
+static const char decay_example[] =
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 2\n"
+    "    size: 0.25\n"
+    "    polygons:\n"
+    "      - {region: box, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}\n"
+    "time: {end: 1, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - plugin: test-decay\n"
+    "    params: {rate: 1.5, slope: 1.0}\n";
+
 static const struct breach_plugin decay_plugin = {
   .abi = BREACH_ABI,
   .version = 1u << 16,
@@ -251,6 +265,7 @@ static const struct breach_plugin decay_plugin = {
              "NaNs and failures",
   .params = decay_params,
   .methods = &decay_methods,
+  .example = decay_example,
 };
 
 BREACH_PLUGIN_DEFINE(decay_plugin)

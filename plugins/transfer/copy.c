@@ -84,6 +84,29 @@ static const struct breach_transfer_methods copy_methods = {
   .apply = copy_apply,
 };
 
+/* The conformance driver's scene (`breach conformance`). */
+static const char copy_example[] =
+    "# the water's pressure copied, scaled, into a field of its own\n"
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 2\n"
+    "    size: 0.25\n"
+    "    polygons:\n"
+    "      - {region: box, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}\n"
+    "    boundaries:\n"
+    "      - {name: walls, from: [0, 0], to: [1, 0]}\n"
+    "time: {end: 1, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - plugin: fluid-levelset\n"
+    "    params:\n"
+    "      initial: {level: 0.5}\n"
+    "      boundaries: [{name: walls, type: slip}]\n"
+    "      refactor_iterations: 0\n"
+    "transfers:\n"
+    "  - plugin: copy\n"
+    "    params: {from: water_pressure, to: pressure_copy, scale: 2.0}\n";
+
 static const struct breach_plugin copy_plugin = {
   .abi = BREACH_ABI,
   .version = 1u << 16,
@@ -92,6 +115,7 @@ static const struct breach_plugin copy_plugin = {
   .summary = "copy one field into another on the same mesh, node to node",
   .params = copy_params,
   .methods = &copy_methods,
+  .example = copy_example,
 };
 
 BREACH_PLUGIN_DEFINE(copy_plugin)
