@@ -206,6 +206,17 @@ int t_make_law(breach_ctx *ctx, enum breach_kind kind, const char *name,
   return rc;
 }
 
+const char *t_plugin_example(breach_ctx *ctx, enum breach_kind kind,
+                             const char *name)
+{
+  const struct breach_plugin *plugin = NULL;
+  if (breach_registry_load(ctx, kind, name, &plugin)) {
+    breach_error_clear(ctx);
+    return NULL;
+  }
+  return plugin->example;
+}
+
 void t_unmake_law(struct t_law *law)
 {
   breach_instance_destroy(&law->inst);

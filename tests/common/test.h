@@ -86,6 +86,10 @@ struct t_law {
  * left to free. */
 int t_make_law(breach_ctx *ctx, enum breach_kind kind, const char *name,
                const char *yaml, struct t_law *law);
+/* The `example` of plugin `name` of `kind` on the plugin path (its
+ * parameters as a YAML flow map), or NULL when it has none or is missing. */
+const char *t_plugin_example(breach_ctx *ctx, enum breach_kind kind,
+                             const char *name);
 void t_unmake_law(struct t_law *law);
 
 /* Print the summary line and return the exit status. */

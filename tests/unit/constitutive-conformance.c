@@ -2,7 +2,7 @@
  *
  * Each plugin file constitutive-*.so (except test plugins,
  * constitutive-test-*) is loaded through the registry, configured (the
- * parameters of `configs` for laws that need some), and checked on a grid
+ * parameters of its descriptor's `example` for laws that need some), and checked on a grid
  * of strain rates in [0, 1e3] 1/s (with 0 and 1e-14) and effective
  * pressures in [-1e3, 1e5] Pa:
  *   viscosity finite and positive, derivatives finite; continuous at rate
@@ -55,21 +55,6 @@ static const double grid_p[] = {-1e3, -1, 0,   1e-3, 1, /* [Pa] */
 #define NPR (sizeof grid_p / sizeof *grid_p)
 #define NPTS (NR * NPR)
 
-/* Parameters for laws without usable defaults (YAML lines); the values are
- * repeated in the formulas below. */
-static const struct {
-  const char *law;
-  const char *yaml;
-} configs[] = {
-  {"newtonian", "viscosity: 2.5\n"},
-  {"visco-rigid", "viscosity: 10\nfriction_deg: 40\nregularisation: 1000\n"
-                  "cohesion: 50\n"},
-  {"bingham", "viscosity: 1\nyield_stress: 0.2\nregularisation: 1000\n"},
-  {"mu-of-i", "viscosity: 0.01\nfriction_deg: 25\nfriction_limit_deg: 35\n"
-              "inertial_number: 0.3\ndiameter: 0.05\ngrain_density: 2650\n"
-              "regularisation: 1000\n"},
-};
-
 struct grid {
   double rate[NPTS], p[NPTS];
   struct breach_constitutive_batch in;
@@ -106,13 +91,6 @@ static bool kinked_at_zero(const char *law)
                              sizeof *kinked_at_zero_pressure; i++)
     if (strcmp(kinked_at_zero_pressure[i].law, law) == 0) return true;
   return false;
-}
-
-static const char *config_for(const char *law)
-{
-  for (size_t i = 0; i < sizeof configs / sizeof *configs; i++)
-    if (strcmp(configs[i].law, law) == 0) return configs[i].yaml;
-  return NULL;
 }
 
 static double rel_err(double x, double ref)
@@ -169,7 +147,8 @@ static double mu_of_i_ref(double mu_min, double ts_deg, double t2_deg,
   return mu_min + mu_i * p * yield_factor(m, rate);
 }
 
-/* The expected viscosity for the laws this test knows in `configs`. */
+/* The expected viscosity for the laws this test knows, configured by their
+ * `example`. */
 static bool expected(const char *law, double rate, double p, double *mu)
 {
   if (!strcmp(law, "newtonian"))
@@ -214,9 +193,10 @@ struct errors {
 static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
 {
   struct t_law m;
-  int rc = t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, law, config_for(law), &m);
+  int rc = t_make_law(ctx, BREACH_KIND_CONSTITUTIVE, law,
+                      t_plugin_example(ctx, BREACH_KIND_CONSTITUTIVE, law), &m);
   T_CHECK_MSG(rc == 0, "%s: cannot create the law: %s (add its parameters "
-              "to `configs`)", law, breach_error_message(ctx));
+              "to its descriptor's `example`)", law, breach_error_message(ctx));
   if (rc) return;
 
   static double mu[NPTS], dr[NPTS], dp[NPTS];

@@ -2,7 +2,7 @@
  *
  * Each plugin file resistance-*.so (except test plugins, resistance-test-*)
  * is loaded through the registry, configured (defaults, or the parameters
- * listed in `configs` for laws that need some), and checked on a grid of
+ * of its descriptor's `example` for laws that need some), and checked on a grid of
  * porosity, grain diameter and speed:
  *   vanishes at n = 1; finite and non-negative; monotone in |u|; slope
  *   consistent with a centred difference of drop; secant * |u| == drop;
@@ -44,19 +44,6 @@ static const double grid_u[] = {0.0,  1e-4, 1e-3, 0.01, 0.05, /* [m/s] */
 static const double rho = 1000.0; /* [kg/m^3] water */
 static const double mu = 1.0e-3;  /* [Pa s] water at 20 C */
 
-#define ERGUN_EXPR                                                            \
-  "150*mu*(1-n)^2/(n^3*D^2)*u + 1.75*rho*(1-n)/(n^3*D)*u^2"
-
-/* Parameters for laws without usable defaults (YAML lines). */
-static const struct {
-  const char *law;
-  const char *yaml;
-} configs[] = {
-  {"forchheimer", "alpha: 2.0e3\nbeta: 3.0e4\n"},
-  {"exponential", "gamma: 4.0e4\neta: 1.85\n"},
-  {"custom", "drop: \"" ERGUN_EXPR "\"\n"},
-};
-
 struct grid {
   double n[NPTS], D[NPTS], u[NPTS];
   struct breach_resistance_batch in;
@@ -83,15 +70,6 @@ static double rel_err(double x, double ref)
   return scale > 0 ? fabs(x - ref) / scale : 0.0;
 }
 
-/* Keep one scene per instance alive as long as the instance (its params
- * point into the tree). */
-static const char *config_for(const char *law)
-{
-  for (size_t i = 0; i < sizeof configs / sizeof *configs; i++)
-    if (strcmp(configs[i].law, law) == 0) return configs[i].yaml;
-  return NULL;
-}
-
 /* ------------------------------------------------------------------------ */
 /* Per-law formulas, written independently of the plugins. */
 
@@ -113,7 +91,7 @@ static double darcy_kc(double C, double n, double D, double u)
 }
 
 /* Forchheimer with Ergun's porosity scaling around n_ref = 0.4 (the
- * plugin's default) and the coefficients of `configs`. */
+ * plugin's default) and the coefficients of its `example`. */
 static double forchheimer_ref(double n, double u)
 {
   const double alpha = 2.0e3, beta = 3.0e4, r = 0.4;
@@ -158,9 +136,10 @@ struct errors {
 static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
 {
   struct t_law m;
-  int rc = t_make_law(ctx, BREACH_KIND_RESISTANCE, law, config_for(law), &m);
-  T_CHECK_MSG(rc == 0, "%s: cannot create the law: %s (add its parameters "
-              "to `configs`)", law, breach_error_message(ctx));
+  int rc = t_make_law(ctx, BREACH_KIND_RESISTANCE, law,
+                      t_plugin_example(ctx, BREACH_KIND_RESISTANCE, law), &m);
+  T_CHECK_MSG(rc == 0, "%s: cannot create the law: %s (give its descriptor "
+              "an `example`)", law, breach_error_message(ctx));
   if (rc) return;
   const struct breach_resistance_methods *meth = m.inst->plugin->methods;
 
@@ -243,7 +222,8 @@ static void check_law(breach_ctx *ctx, const char *law, struct grid *g)
 static void check_custom_is_ergun(breach_ctx *ctx, struct grid *g)
 {
   struct t_law c, e;
-  T_OK(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "custom", config_for("custom"), &c));
+  T_OK(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "custom",
+                       t_plugin_example(ctx, BREACH_KIND_RESISTANCE, "custom"), &c));
   T_OK(ctx, t_make_law(ctx, BREACH_KIND_RESISTANCE, "ergun", NULL, &e));
   if (!c.inst || !e.inst) return;
   static double dc[NPTS], sc[NPTS], de[NPTS], se[NPTS];
