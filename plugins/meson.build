@@ -24,6 +24,7 @@ breach_plugins = {
                           'structure/pfem2-solve.c'), [], true],
   'module-test-decay' : [files('test/decay.c'), [], false],
   'transfer-test-affine' : [files('test/affine.c'), [], false],
+  'module-test-broken-counter' : [files('test/broken-counter.c'), [], false],
   'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
   'resistance-test-abi' : [files('test/abi-law.c'), [], false],
   'resistance-test-future' : [files('test/future-table.c'), [], false],

@@ -39,6 +39,15 @@ test('unit/plot-cli', find_program('cli/plot.sh'),
   depends : breach_plugin_targets,
   timeout : 120)
 
+# breach conformance over the build tree's modules and transfers, and a
+# deliberately broken test module reported FAIL.
+test('unit/conformance', find_program('cli/conformance.sh'),
+  args : [breach_exe],
+  env : test_env,
+  suite : 'unit',
+  depends : breach_plugin_targets,
+  timeout : 120)
+
 test('unit/scene-reference', find_program('cli/scene-reference.sh'),
   args : [breach_exe],
   env : test_env,

@@ -9,6 +9,7 @@
 
 #include <breach/plugin.h>
 
+#include "conformance.h"
 #include "plot.h"
 
 /* Exit status of the command: success, an error in the input or the run,
@@ -38,6 +39,9 @@ static const char usage_text[] =
   "                  (breach plot --help lists its options)\n"
   "  report RUN_DIR  one HTML page with the scene, figures and timers\n"
   "  doc scene-reference     the scene reference (Markdown) from the schemas\n"
+  "  conformance [NAME...]   run every module and transfer on the search\n"
+  "                  path (or the named ones) on its example scene through\n"
+  "                  the rollback, restart, non-finite and thread checks\n"
   "  bench NAME [ARGS]  run a benchmark of the build tree (fluid, pfem2,\n"
   "                  mesh, resistance): run time against error\n"
   "  version         print the version\n"
@@ -358,10 +362,10 @@ int main(int argc, char **argv)
       return EXIT_USAGE;
     }
   }
-  const char *args[4] = {NULL, NULL, NULL, NULL};
+  const char *args[64] = {NULL};
   int n_args = 0;
   for (int i = optind; i < argc; i++) {
-    if (n_args == 4) return usage_error("unexpected argument '%s'", argv[i]);
+    if (n_args == 64) return usage_error("unexpected argument '%s'", argv[i]);
     args[n_args++] = argv[i];
   }
   if (n_args == 0) {
@@ -409,13 +413,18 @@ int main(int argc, char **argv)
   } else if (strcmp(cmd, "mesh") == 0) {
     status = n_args == 2 ? cmd_mesh(ctx, args[1])
                          : usage_error("%s takes one mesh file", cmd);
+  } else if (strcmp(cmd, "conformance") == 0) {
+    /* the runs' own logging would drown the table */
+    if (!log) breach_ctx_set_log_level(ctx, BREACH_LOG_ERROR);
+    status = breach_conformance_main(ctx, n_args - 1, args + 1, threads);
   } else if (strcmp(cmd, "doc") == 0) {
     status = n_args == 2 ? cmd_doc(ctx, args[1])
                          : usage_error("%s takes one document name", cmd);
   } else {
     static const char *const commands[] = {"run", "check", "plugins", "mesh",
-                                           "doc", "version", "plot", "report"};
-    const char *hint = breach_suggest(cmd, commands, 8);
+                                           "doc", "version", "plot", "report",
+                                           "conformance"};
+    const char *hint = breach_suggest(cmd, commands, 9);
     if (hint)
       fprintf(stderr, "breach: unknown command '%s' (did you mean '%s'?)\n", cmd, hint);
     else

@@ -10,6 +10,8 @@ tools_sources = files(
   'report.c',
   # allocation helpers
   'tools.c',
+  # `breach conformance`: the module and transfer checks
+  'conformance.c',
 )
 
 tools_deps = [m_dep, hdf5_dep, cairo_dep]
