@@ -314,9 +314,18 @@ struct breach_plugin {
   const struct breach_param *params;  /* schema, BREACH_PARAM_END-terminated */
   const void *methods;     /* kind-specific table, starting with a
                               struct breach_methods */
-  /* Parameters for the conformance driver and `breach plugins -d`, as a
-   * YAML flow map ("{from: a, to: b}"), for a plugin whose parameters have
-   * no defaults; NULL: the schema's defaults.  Since ABI 2.0. */
+  /* What the conformance driver (`breach conformance`, the law
+   * conformance tests) runs the plugin with.  Since ABI 2.0.
+   * - a law (resistance, constitutive): its parameters as a YAML flow map
+   *   ("{alpha: 2.0e3, beta: 3.0e4}"), for a law whose parameters have no
+   *   usable defaults; NULL: the schema's defaults;
+   * - a module or transfer: a complete scene in which it runs, small
+   *   enough to run in a second: `breach: 1`, a mesh (`geometry:`),
+   *   `time` lasting at least 10 steps, the plugin under test among
+   *   `modules` or `transfers`, and the modules and transfers that write
+   *   every field it reads; no output or plugin paths needed.  NULL: a
+   *   module alone on a meshed unit square with its defaults (a transfer
+   *   needs one). */
   const char *example;
 };
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # meson install puts the command, library, headers, breach.pc and plugins in
 # place, and the out-of-tree example plugin builds against the installed
-# breach.pc and loads.  Usage: install.sh (in the test environment)
+# breach.pc and loads, and the out-of-tree example module passes the
+# installed `breach conformance`.  Usage: install.sh (in the test environment)
 set -u
 build=${BREACH_BUILD_ROOT:?}
 src=${BREACH_SOURCE_ROOT:?}
@@ -43,6 +44,26 @@ if [ -n "$so" ]; then
   BREACH_PLUGIN_PATH=$(dirname "$so"):$root$plugindir "$bin" plugins -d kozeny-carman >"$tmp/describe" 2>&1 ||
     fail "the installed breach does not load the example: $(cat "$tmp/describe")"
   grep -q "kozeny-carman" "$tmp/describe" && echo "ok: installed breach loads the example plugin"
+fi
+
+# the out-of-tree example module, through the installed breach conformance
+cp -r "$src/examples/plugins/relax" "$tmp/relax"
+if PKG_CONFIG_PATH=$(dirname "$pc") PKG_CONFIG_SYSROOT_DIR=$root \
+   meson setup "$tmp/relax/build" "$tmp/relax" >"$tmp/relax.log" 2>&1 &&
+   ninja -C "$tmp/relax/build" >>"$tmp/relax.log" 2>&1; then
+  echo "ok: example module built against the installed breach.pc"
+else
+  cat "$tmp/relax.log"
+  fail "the example module does not build against the installed breach"
+fi
+so=$(find "$tmp/relax/build" -name 'module-relax.so' | head -n 1)
+if [ -n "$so" ]; then
+  if BREACH_PLUGIN_PATH=$(dirname "$so"):$root$plugindir "$bin" conformance relax >"$tmp/conf" 2>&1; then
+    echo "ok: the example module passes the installed breach conformance"
+  else
+    cat "$tmp/conf"
+    fail "the example module fails the installed breach conformance"
+  fi
 fi
 [ "$failures" -eq 0 ] || exit 1
 echo "install: all checks passed"
