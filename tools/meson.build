@@ -8,6 +8,8 @@ tools_sources = files(
   'plot.c', 'plot-draw.c', 'plot-results.c', 'plot-field.c', 'plot-chart.c',
   # the HTML report and the run's side files (scene copy, timers)
   'report.c',
+  # `breach conformance`: the module and transfer checks
+  'conformance.c',
 )
 
 tools_deps = [m_dep, hdf5_dep, cairo_dep]

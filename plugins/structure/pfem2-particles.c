@@ -516,8 +516,8 @@ int pfem2_particles_rebuild(struct pfem2 *s, int below, int fill,
   for (breach_idx e = 0; e < m->n_elems; e++)
     for (breach_idx i = s->elem_ptr[e]; i < s->elem_ptr[e + 1]; i++)
       p->elem[i] = (double)e;
-  s->reseeded += added;
-  s->removed += removed + dropped;
+  s->attempt_reseeded += added;
+  s->attempt_removed += removed + dropped;
   return BREACH_OK;
 }
 

@@ -429,6 +429,7 @@ static int region_build_margin(struct pfem2 *s, int margin)
 {
   const struct breach_mesh *m = s->mesh;
   const int dim = s->dim, nv = s->nv, B = dim + 1;
+  s->region_builds++;
   region_free(s);
   /* membership: elem_slot 0 (in) / -1, node_local 0 (marked) / -1 */
   for (breach_idx e = 0; e < m->n_elems; e++)
@@ -547,14 +548,46 @@ static int region_build(struct pfem2 *s)
 int pfem2_solve_save(const struct pfem2 *s, breach_checkpoint *cp)
 {
   const breach_idx ne = s->mesh->n_elems;
-  unsigned char *mask = breach_alloc(s->ctx, (size_t)ne + 1, 1, s->env->name);
-  if (!mask) return BREACH_ERR_NOMEM;
+  unsigned char *mask = s->region_mask;
   for (breach_idx e = 0; e < ne; e++) mask[e] = s->elem_slot[e] >= 0;
-  int rc = breach_checkpoint_put(cp, "region", mask, (size_t)ne);
-  free(mask);
-  BREACH_CALL(rc);
+  BREACH_CALL(breach_checkpoint_put(cp, "region", mask, (size_t)ne));
   return breach_checkpoint_put(cp, "viscosity", s->elem_mu,
                                (size_t)ne * sizeof *s->elem_mu);
+}
+
+void pfem2_solve_accept(struct pfem2 *s)
+{
+  const breach_idx ne = s->mesh->n_elems;
+  memcpy(s->mu_accepted, s->elem_mu, (size_t)ne * sizeof *s->elem_mu);
+  s->start_pending_accepted = s->start_pending;
+  if (s->region_builds == s->region_builds_accepted) return;
+  for (breach_idx e = 0; e < ne; e++) s->region_accepted[e] = s->elem_slot[e] >= 0;
+  s->region_builds_accepted = s->region_builds;
+}
+
+int pfem2_solve_rollback(struct pfem2 *s)
+{
+  const breach_idx ne = s->mesh->n_elems;
+  /* a step whose own nonlinear iteration failed is retried from its
+   * unconverged iterate, nearer the solution than the last accepted state:
+   * the Anderson retry of the first step from rest needs it (docs/
+   * theory-pfem2.md); a step rejected for any other reason starts again
+   * exactly where the accepted one left */
+  if (s->unconverged) return BREACH_OK;
+  memcpy(s->elem_mu, s->mu_accepted, (size_t)ne * sizeof *s->elem_mu);
+  s->start_pending = s->start_pending_accepted;
+  if (s->region_builds == s->region_builds_accepted) return BREACH_OK;
+  /* the attempt moved the region: rebuild the accepted one, as a restart
+   * from a checkpoint does (allocates, as any rebuild) */
+  memcpy(s->elem_active, s->region_accepted, (size_t)ne);
+  bool any = false;
+  for (breach_idx e = 0; e < ne && !any; e++) any = s->elem_active[e] != 0;
+  if (any)
+    BREACH_CALL(region_build_margin(s, 0));
+  else
+    region_free(s);
+  s->region_builds_accepted = s->region_builds;
+  return BREACH_OK;
 }
 
 int pfem2_solve_load(struct pfem2 *s, breach_checkpoint *cp)
@@ -616,6 +649,12 @@ int pfem2_solve_setup(struct pfem2 *s)
   s->elem_penr = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->elem_penr,
                               s->env->name);
   s->elem_active = breach_alloc(s->ctx, (size_t)m->n_elems, 1, s->env->name);
+  s->mu_accepted = breach_alloc(s->ctx, (size_t)m->n_elems, sizeof *s->mu_accepted,
+                                s->env->name);
+  s->region_mask = breach_alloc(s->ctx, (size_t)m->n_elems, 1, s->env->name);
+  s->region_accepted = breach_alloc(s->ctx, (size_t)m->n_elems, 1, s->env->name);
+  if (!(s->mu_accepted && s->region_mask && s->region_accepted))
+    return BREACH_ERR_NOMEM;
   s->node_active = breach_alloc(s->ctx, (size_t)m->n_nodes, 1, s->env->name);
   const size_t me = (size_t)s->nv * (size_t)B;
   s->elem_K = breach_alloc(s->ctx, (size_t)PFEM2_ASSEMBLY_CHUNK * me * me,
@@ -671,6 +710,9 @@ void pfem2_solve_destroy(struct pfem2 *s)
   free(s->fixed_value);
   free(s->slip_nn);
   free(s->elem_mu);
+  free(s->mu_accepted);
+  free(s->region_mask);
+  free(s->region_accepted);
   free(s->law_elems);
   free(s->law_rate);
   free(s->law_pressure);
@@ -1226,8 +1268,9 @@ int pfem2_solve_step(struct pfem2 *s, double t, double dt)
     converged = s->change <= s->tolerance || !s->law;
   }
   s->iterations = it;
-  s->total_iterations += it;
+  s->attempt_iterations += it;
   if (!converged) {
+    s->unconverged = true;
     s->failures++;
     BREACH_CHECK(s->failures < s->max_failures, s->ctx, BREACH_ERR_SOLVER,
                  "%s: nonlinear iteration did not converge at t = %g s (dt = "

@@ -417,6 +417,7 @@ static int pfem2_start(void *state, double t0)
     snprintf(name, sizeof name, "%s/%s", s->env->name, phases[k]);
     *timers[k] = breach_timer_get(s->ctx, name);
   }
+  pfem2_solve_accept(s);
   return BREACH_OK;
 }
 
@@ -525,6 +526,8 @@ static int pfem2_advance(void *state, double t, double dt)
   double *phase = breach_field_data(s->f_rock_phase, 0);
   pfem2_particles_view(s);
   s->last_dt = dt;
+  s->attempt_iterations = s->attempt_reseeded = s->attempt_removed = 0;
+  s->unconverged = false;
 
   breach_timer_start(s->t_convect);
   pfem2_particles_convect(s, u, phase, dt);
@@ -548,7 +551,6 @@ static int pfem2_advance(void *state, double t, double dt)
   rc = pfem2_particles_rebuild(s, s->min_particles, s->refill_particles, u,
                                phase, 0.0);
   if (!rc) pfem2_solve_project_residual(s, dt);
-  s->rock_volume = pfem2_rock_volume(s, phase);
   breach_timer_stop(s->t_update);
   if (!rc) rc = check_runaway(s, t, dt);
   return rc;
@@ -595,6 +597,13 @@ static int pfem2_accept(void *state, double t)
   pfem2_particles_view(s);
   s->failures = 0;
   s->steps++;
+  s->total_iterations += s->attempt_iterations;
+  s->reseeded += s->attempt_reseeded;
+  s->removed += s->attempt_removed;
+  pfem2_solve_accept(s);
+  /* measured on the accepted state, so that a rejected attempt leaves
+   * nothing behind */
+  s->rock_volume = pfem2_rock_volume(s, breach_field_data(s->f_rock_phase, 0));
   double vmax = 0;
   breach_idx rock = 0;
   for (breach_idx i = 0; i < s->p.n; i++) {
@@ -640,7 +649,17 @@ static int pfem2_load(void *state, breach_checkpoint *cp)
   s->total_iterations = c[1];
   s->reseeded = c[2];
   s->removed = c[3];
-  return pfem2_solve_load(s, cp);
+  BREACH_CALL(pfem2_solve_load(s, cp));
+  pfem2_solve_accept(s);
+  return BREACH_OK;
+}
+
+/* A rejected attempt: the fields are the kernel's; the solver's own
+ * starting point goes back to the last accepted step's. */
+static int pfem2_rollback(void *state, double t)
+{
+  (void)t;
+  return pfem2_solve_rollback(state);
 }
 
 static void pfem2_report(void *state)
@@ -675,10 +694,38 @@ static const struct breach_module_methods pfem2_methods = {
   .stable_dt = pfem2_stable_dt,
   .advance = pfem2_advance,
   .accept = pfem2_accept,
+  .rollback = pfem2_rollback,
   .save = pfem2_save,
   .load = pfem2_load,
   .report = pfem2_report,
 };
+
+/* The conformance driver's scene (`breach conformance`). */
+static const char pfem2_example[] =
+    "# a block of rockfill collapsing in a box (examples/settlement, coarse)\n"
+    "breach: 1\n"
+    "mesh:\n"
+    "  geometry:\n"
+    "    dim: 2\n"
+    "    size: 0.1\n"
+    "    polygons:\n"
+    "      - {region: box, points: [[0, 0], [1, 0], [1, 0.5], [0, 0.5]]}\n"
+    "    boundaries:\n"
+    "      - {name: floor, from: [0, 0], to: [1, 0]}\n"
+    "      - {name: sides, from: [0, 0], to: [0, 0.5]}\n"
+    "      - {name: sides, from: [1, 0], to: [1, 0.5]}\n"
+    "      - {name: top, from: [0, 0.5], to: [1, 0.5]}\n"
+    "time: {end: 1, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - plugin: pfem2\n"
+    "    params:\n"
+    "      rockfill: {boxes: [{min: [0, 0], max: [0.4, 0.3]}]}\n"
+    "      constitutive: {law: visco-rigid, viscosity: 0.01 Pa s, friction_deg: 30}\n"
+    "      boundaries:\n"
+    "        - {name: floor, type: noslip}\n"
+    "        - {name: sides, type: slip}\n"
+    "        - {name: top, type: pressure, value: 0 Pa}\n"
+    "      tolerance: 1e-2\n";
 
 static const struct breach_plugin pfem2_plugin = {
   .abi = BREACH_ABI,
@@ -689,6 +736,7 @@ static const struct breach_plugin pfem2_plugin = {
              "(PFEM-2), visco-rigid through a constitutive law",
   .params = pfem2_params,
   .methods = &pfem2_methods,
+  .example = pfem2_example,
 };
 
 BREACH_PLUGIN_DEFINE(pfem2_plugin)

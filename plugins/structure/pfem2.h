@@ -147,6 +147,15 @@ struct pfem2 {
   double *slip_nn;          /* n_nodes * dim * dim: sum of n n^T of slip faces */
   breach_idx *diag_pos;     /* n_nodes * dim * dim: positions in A->val */
   double *elem_mu;          /* n_elems: rockfill apparent viscosity [Pa s] */
+  /* The solver state the next step starts from, as the last accepted step
+   * left it: a rejected attempt is undone from these (pfem2_solve_rollback)
+   * so that its retry starts where a run that never failed would. */
+  double *mu_accepted;      /* n_elems: elem_mu */
+  unsigned char *region_mask;     /* n_elems: scratch of save and accept */
+  unsigned char *region_accepted; /* n_elems: the region's elements */
+  long region_builds, region_builds_accepted; /* region rebuilds so far */
+  bool start_pending_accepted;
+  bool unconverged;         /* the attempt under way failed to converge */
   double *elem_rate, *elem_pressure; /* n_elems: law inputs */
   breach_idx *law_elems;    /* elements holding rockfill, for the batch */
   double *law_rate, *law_pressure, *law_mu;
@@ -171,7 +180,10 @@ struct pfem2 {
   double last_dt;           /* [s] of the last step */
   double change;            /* relative change at the last iteration */
   int failures;             /* consecutive rejected steps */
-  long steps, total_iterations, reseeded, removed;
+  long steps, total_iterations, reseeded, removed; /* of accepted steps */
+  /* the same counts of the attempt under way, added to the totals when it
+   * is accepted, so that a rejected attempt leaves the state as it was */
+  long attempt_iterations, attempt_reseeded, attempt_removed;
   double rock_volume0;      /* [m^dim] at the start */
   double rock_volume;       /* [m^dim] at the last projection */
   breach_series *series;
@@ -268,6 +280,11 @@ void pfem2_solve_destroy(struct pfem2 *s);
  * iterate) and the analysed region (its element set), so that a restart
  * continues the run bit for bit. */
 int pfem2_solve_save(const struct pfem2 *s, breach_checkpoint *cp);
+/* The step was accepted: keep what the next one starts from. */
+void pfem2_solve_accept(struct pfem2 *s);
+/* The step is undone: go back to what the last accepted one left (the
+ * viscosity iterate, and the region when the attempt rebuilt it). */
+int pfem2_solve_rollback(struct pfem2 *s);
 int pfem2_solve_load(struct pfem2 *s, breach_checkpoint *cp);
 /* The implicit step from the projected velocity node_vel and the phase;
  * writes rock_velocity and rock_pressure.  BREACH_RETRY when the
