@@ -344,6 +344,19 @@ static int fluid_load(void *state, breach_checkpoint *cp)
   f->rate_out = v[4];
   f->steps = counters[0];
   f->rejected = counters[1];
+  /* the wet set and its band (the stable step reads them) belong to the
+   * loaded level set, not to the initial one start() saw */
+  if (f->free_surface) fluid_layers(f, breach_field_data(f->f_phi, 0));
+  return BREACH_OK;
+}
+
+/* A rejected attempt: the kernel restored the fields; the wet set goes
+ * back with the level set. */
+static int fluid_rollback(void *state, double t)
+{
+  struct fluid *f = state;
+  (void)t;
+  if (f->free_surface) fluid_layers(f, breach_field_data(f->f_phi, 0));
   return BREACH_OK;
 }
 
@@ -410,6 +423,7 @@ static const struct breach_module_methods fluid_methods = {
   .accept = fluid_accept,
   .save = fluid_save,
   .load = fluid_load,
+  .rollback = fluid_rollback,
   .report = fluid_report,
 };
 

@@ -117,7 +117,11 @@ static void wall_friction(struct fluid *f, const double *u)
   }
 }
 
-/* Stabilisation times and the projections a.grad U and grad p at u, p. */
+/* Stabilisation times and the projections a.grad U and grad p at u, p,
+ * over the band (the wet nodes, then the dry layers): a wet node's stencil
+ * reads its dry neighbours' values, which must come from this step's
+ * (extrapolated) state and not from the last step a node was wet in, so
+ * that a step depends on the state alone, as a restart needs. */
 static void step_prepare(struct fluid *f, const double *u, const double *p,
                          double dt)
 {
@@ -125,8 +129,8 @@ static void step_prepare(struct fluid *f, const double *u, const double *p,
   const struct breach_mesh *m = f->mesh;
   const double *por = breach_field_data(f->f_n, 0);
 #pragma omp parallel for schedule(static)
-  for (breach_idx q = 0; q < f->n_active; q++) {
-    breach_idx i = f->active[q];
+  for (breach_idx q = 0; q < f->n_band; q++) {
+    breach_idx i = f->band[q];
     const double *ui = u + (size_t)i * (size_t)d;
     double ai[FLUID_MAX_DIM], s = 0;
     for (int a = 0; a < d; a++) {
