@@ -133,6 +133,15 @@ struct fluid {
   enum fluid_pressure_solver pressure_solver;
   double *dp_last;               /* n: last pressure increment */
   bool factored;                 /* the solver holds a factorisation */
+  double *a_factored;            /* nnz: the matrix it factorised, kept
+                                    for checkpoints (the factor is state:
+                                    the preconditioner of later steps) */
+  /* the pressure solver's state as the last accepted step left it, which
+   * a rejected attempt goes back to */
+  double *a_accepted;            /* nnz: a_factored */
+  double *dp_accepted;           /* n: dp_last */
+  bool factored_accepted;
+  long factor_epoch, factor_epoch_accepted; /* factorisations so far */
   int refactor_iterations;       /* CG iterations before refactorising */
   double cg_tol;                 /* [1] relative residual of the CG */
   double *cg_r, *cg_z, *cg_p, *cg_q; /* n: CG vectors */
@@ -169,6 +178,15 @@ void fluid_extrapolate(struct fluid *f, double *u, double *p, double *gp);
  * on the band. */
 void fluid_levelset_convect(struct fluid *f, const double *u,
                             const double *phi0, double *phi, double dt);
+/* Factorise the pressure matrix A with its current values and keep them
+ * (a_factored) for checkpoints; factorise the kept values again after a
+ * load, so that a restarted run preconditions with the same factor. */
+int fluid_factor(struct fluid *f);
+int fluid_factor_restore(struct fluid *f);
+/* Keep the pressure solver's state at an accepted step; go back to it
+ * after a rejected attempt. */
+void fluid_solver_accept(struct fluid *f);
+int fluid_solver_rollback(struct fluid *f);
 /* Re-distance phi keeping its sign. */
 void fluid_redistance(struct fluid *f, double *phi);
 /* [m^d] pore water volume: porosity times the volume where phi < 0. */

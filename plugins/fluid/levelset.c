@@ -259,7 +259,14 @@ static int fluid_start(void *state, double t0)
                                    &f->solver));
   f->a_full = breach_alloc(f->ctx, (size_t)f->A->row_ptr[f->n], sizeof *f->a_full,
                            f->name);
-  if (!f->a_full) return BREACH_ERR_NOMEM;
+  f->a_factored = breach_alloc(f->ctx, (size_t)f->A->row_ptr[f->n],
+                               sizeof *f->a_factored, f->name);
+  f->a_accepted = breach_alloc(f->ctx, (size_t)f->A->row_ptr[f->n],
+                               sizeof *f->a_accepted, f->name);
+  f->dp_accepted = breach_alloc(f->ctx, (size_t)f->n, sizeof *f->dp_accepted,
+                                f->name);
+  if (!f->a_full || !f->a_factored || !f->a_accepted || !f->dp_accepted)
+    return BREACH_ERR_NOMEM;
   f->stored0 = fluid_water_volume(f, breach_field_data(f->f_phi, 0));
   char series[256];
   snprintf(series, sizeof series, "%s-volume", f->name);
@@ -302,6 +309,7 @@ static int fluid_advance(void *state, double t, double dt)
 static int fluid_accept(void *state, double t)
 {
   struct fluid *f = state;
+  fluid_solver_accept(f);
   if (f->ledger && f->steps == 0) {
     /* the start, so that the series alone closes the balance */
     double row0[4] = {t - f->dt_last, 0, 0, f->stored0};
@@ -325,7 +333,15 @@ static int fluid_save(void *state, breach_checkpoint *cp)
   double v[5] = {f->inflow, f->outflow, f->stored0, f->rate_in, f->rate_out};
   long counters[2] = {f->steps, f->rejected};
   BREACH_CALL(breach_checkpoint_put(cp, "ledger", v, sizeof v));
-  return breach_checkpoint_put(cp, "counters", counters, sizeof counters);
+  BREACH_CALL(breach_checkpoint_put(cp, "counters", counters, sizeof counters));
+  /* the pressure solver's state: the matrix of the kept factor, and the
+   * last increment (the Jacobi iteration's warm start) */
+  const size_t nnz = (size_t)f->A->row_ptr[f->n];
+  if (f->factored)
+    BREACH_CALL(breach_checkpoint_put(cp, "factored_matrix", f->a_factored,
+                                      nnz * sizeof *f->a_factored));
+  return breach_checkpoint_put(cp, "pressure_increment", f->dp_last,
+                               (size_t)f->n * sizeof *f->dp_last);
 }
 
 static int fluid_load(void *state, breach_checkpoint *cp)
@@ -344,6 +360,23 @@ static int fluid_load(void *state, breach_checkpoint *cp)
   f->rate_out = v[4];
   f->steps = counters[0];
   f->rejected = counters[1];
+  bytes = (size_t)f->n * sizeof *f->dp_last;
+  BREACH_CALL(breach_checkpoint_get(cp, "pressure_increment", f->dp_last, &bytes));
+  const size_t nnz = (size_t)f->A->row_ptr[f->n];
+  bytes = nnz * sizeof *f->a_factored;
+  f->factored = false;
+  if (breach_checkpoint_get(cp, "factored_matrix", f->a_factored, &bytes) == 0) {
+    BREACH_CHECK(bytes == nnz * sizeof *f->a_factored, f->ctx, BREACH_ERR_INPUT,
+                 "%s: checkpoint: the factored pressure matrix has %zu bytes, "
+                 "the mesh needs %zu", f->name, bytes,
+                 nnz * sizeof *f->a_factored);
+    BREACH_CALL(fluid_factor_restore(f));
+  } else {
+    breach_error_clear(f->ctx); /* none kept: the first step factorises */
+  }
+  /* what a rejected first step after the restart goes back to */
+  f->factor_epoch_accepted = f->factor_epoch - 1;
+  fluid_solver_accept(f);
   /* the wet set and its band (the stable step reads them) belong to the
    * loaded level set, not to the initial one start() saw */
   if (f->free_surface) fluid_layers(f, breach_field_data(f->f_phi, 0));
@@ -357,7 +390,7 @@ static int fluid_rollback(void *state, double t)
   struct fluid *f = state;
   (void)t;
   if (f->free_surface) fluid_layers(f, breach_field_data(f->f_phi, 0));
-  return BREACH_OK;
+  return fluid_solver_rollback(f);
 }
 
 static void fluid_report(void *state)
@@ -392,7 +425,8 @@ static void fluid_destroy(void *state)
                     f->ptarget, f->cg_r, f->cg_z, f->cg_p, f->cg_q,
                     f->wall_area, f->beta, f->dp_last,
                     f->res_level, f->res_normal, f->a_full, f->b_full,
-                    f->bface_flux};
+                    f->bface_flux, f->a_factored, f->a_accepted,
+                    f->dp_accepted};
   for (size_t k = 0; k < sizeof bufs / sizeof *bufs; k++) free(bufs[k]);
   free(f->slip_k);
   free(f->node_bc);
@@ -430,9 +464,8 @@ static const struct breach_module_methods fluid_methods = {
 /* The conformance driver's scene (`breach conformance`). */
 static const char fluid_example[] =
     "# water falling from a box in a tank: every part of the step (free\n"
-    "# surface, dry layers, re-distancing) runs within a few steps; the Cholesky\n"
-    "# factor is renewed every step, since a factor kept across steps is state\n"
-    "# outside the checkpoint and a restart would then differ in round-off\n"
+    "# surface, dry layers, re-distancing, the kept Cholesky factor) runs\n"
+    "# within a few steps\n"
     "breach: 1\n"
     "mesh:\n"
     "  geometry:\n"
@@ -448,8 +481,7 @@ static const char fluid_example[] =
     "    params:\n"
     "      initial: {boxes: [{min: [0, 0], max: [0.5, 0.6]}]}\n"
     "      boundaries: [{name: walls, type: slip}]\n"
-    "      redistance_every: 2\n"
-    "      refactor_iterations: 0\n";
+    "      redistance_every: 2\n";
 
 static const struct breach_plugin fluid_plugin = {
   .abi = BREACH_ABI,

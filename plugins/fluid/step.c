@@ -287,6 +287,53 @@ static int precondition(struct fluid *f, bool chol, const double *r,
   return BREACH_OK;
 }
 
+int fluid_factor(struct fluid *f)
+{
+  BREACH_CALL(breach_solver_factor(f->solver, f->A));
+  memcpy(f->a_factored, f->A->val,
+         (size_t)f->A->row_ptr[f->n] * sizeof *f->a_factored);
+  f->factored = true;
+  f->factor_epoch++;
+  return BREACH_OK;
+}
+
+void fluid_solver_accept(struct fluid *f)
+{
+  memcpy(f->dp_accepted, f->dp_last, (size_t)f->n * sizeof *f->dp_accepted);
+  f->factored_accepted = f->factored;
+  if (f->factor_epoch == f->factor_epoch_accepted) return;
+  memcpy(f->a_accepted, f->a_factored,
+         (size_t)f->A->row_ptr[f->n] * sizeof *f->a_accepted);
+  f->factor_epoch_accepted = f->factor_epoch;
+}
+
+int fluid_solver_rollback(struct fluid *f)
+{
+  memcpy(f->dp_last, f->dp_accepted, (size_t)f->n * sizeof *f->dp_last);
+  if (f->factor_epoch == f->factor_epoch_accepted) return BREACH_OK;
+  /* the attempt refactorised: factorise the accepted matrix again (rare:
+   * a rollback after a refactorisation) */
+  memcpy(f->a_factored, f->a_accepted,
+         (size_t)f->A->row_ptr[f->n] * sizeof *f->a_factored);
+  f->factor_epoch_accepted = ++f->factor_epoch;
+  if (!f->factored_accepted) {
+    f->factored = false;
+    return BREACH_OK;
+  }
+  return fluid_factor_restore(f);
+}
+
+int fluid_factor_restore(struct fluid *f)
+{
+  /* factorise the kept matrix in A's place, then give A its values back */
+  double *val = f->A->val;
+  f->A->val = f->a_factored;
+  int rc = breach_solver_factor(f->solver, f->A);
+  f->A->val = val;
+  f->factored = rc == BREACH_OK;
+  return rc;
+}
+
 /* A dp = b by conjugate gradients with the preconditioner of
  * f->pressure_solver, starting from x (holding the Dirichlet values in its
  * fixed rows).  Cholesky: the last factorisation of A, an excellent
@@ -303,8 +350,7 @@ static int pressure_solve(struct fluid *f)
   const bool chol = f->pressure_solver == FLUID_PRESSURE_CHOLESKY;
   double *r = f->cg_r, *z = f->cg_z, *q = f->cg_p, *Aq = f->cg_q;
   if (chol && !f->factored) {
-    BREACH_CALL(breach_solver_factor(f->solver, f->A));
-    f->factored = true;
+    BREACH_CALL(fluid_factor(f));
     return breach_solver_solve(f->solver, f->b, f->dp);
   }
   /* the Cholesky preconditioner (a factor of an earlier matrix with other
@@ -322,7 +368,7 @@ static int pressure_solve(struct fluid *f)
   while (sqrt(dot_rows(r, r, rows, nr)) > tol) {
     if (chol && ++it > f->refactor_iterations) {
       f->refactors++;
-      BREACH_CALL(breach_solver_factor(f->solver, f->A));
+      BREACH_CALL(fluid_factor(f));
       return breach_solver_solve(f->solver, f->b, f->dp);
     }
     if (!chol && ++it > nr)

@@ -17,8 +17,6 @@ fail() {
 # pairs.  A listed check that passes is reported too, so that the list
 # shrinks as they are fixed.
 known=(
-  "fluid-levelset restart"   # a restarted run differs: state outside the checkpoint
-  "copy restart"             # the same, through its example's fluid-levelset
 )
 is_known() {
   local k
