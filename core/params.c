@@ -10,9 +10,6 @@
 
 #include "ctx.h"
 
-/* Name under which schema defaults are parsed; it appears in the location
- * of a (buggy) default's message. */
-#define DEFAULT_SCENE_NAME "default"
 /* Longest choice list or value quoted in a message [bytes]. */
 #define MESSAGE_PART_BYTES 512
 
@@ -35,6 +32,7 @@ struct breach_params {
   size_t n;
   struct value *v;
   char *owner;
+  const breach_snode *at; /* location when the scene gave no map */
 };
 
 static size_t schema_size(const struct breach_param *schema)
@@ -65,41 +63,51 @@ static int kind_from_name(const char *name, enum breach_kind *kind)
   return -1;
 }
 
-/* The schema is the plugin's code: a mistake in it is an internal error. */
+static const char *unit_suffix(const char *unit)
+{
+  return unit && *unit && strcmp(unit, "1") != 0 ? unit : NULL;
+}
+
+/* The schema is the plugin's code: a mistake in it is an internal error
+ * (`code`), or a plugin refused at load (BREACH_ERR_ABI). */
 static int check_schema(breach_ctx *ctx, const struct breach_param *schema,
-                        size_t n, const char *owner)
+                        size_t n, const char *owner, int code)
 {
   for (size_t i = 0; i < n; i++) {
     const struct breach_param *p = &schema[i];
     for (size_t j = 0; j < i; j++)
       BREACH_CHECK(strcmp(schema[j].name, p->name) != 0, ctx,
-                   BREACH_ERR_INTERNAL, "%s: schema lists parameter '%s' "
+                   code, "%s: schema lists parameter '%s' "
                    "twice", owner, p->name);
     BREACH_CHECK(p->type >= BREACH_PARAM_DOUBLE && p->type <= BREACH_PARAM_TREE,
-                 ctx, BREACH_ERR_INTERNAL, "%s: schema gives parameter '%s' "
+                 ctx, code, "%s: schema gives parameter '%s' "
                  "an unknown type %d", owner, p->name, (int)p->type);
     BREACH_CHECK(p->type != BREACH_PARAM_ANGLE || ends_with(p->name, "_deg"),
-                 ctx, BREACH_ERR_INTERNAL, "%s: angle parameter '%s' must be "
+                 ctx, code, "%s: angle parameter '%s' must be "
                  "named '..._deg'", owner, p->name);
     BREACH_CHECK(p->type != BREACH_PARAM_CHOICE || (p->choices && *p->choices),
-                 ctx, BREACH_ERR_INTERNAL, "%s: choice parameter '%s' has no "
+                 ctx, code, "%s: choice parameter '%s' has no "
                  "choices", owner, p->name);
     enum breach_kind kind;
     BREACH_CHECK(p->type != BREACH_PARAM_PLUGIN ||
                      kind_from_name(p->choices, &kind) == 0,
-                 ctx, BREACH_ERR_INTERNAL, "%s: plugin parameter '%s' names "
+                 ctx, code, "%s: plugin parameter '%s' names "
                  "no plugin kind ('%s')", owner, p->name,
                  p->choices ? p->choices : "");
+    double factor;
+    bool has_unit = (p->type == BREACH_PARAM_DOUBLE ||
+                     p->type == BREACH_PARAM_VECTOR) && unit_suffix(p->unit);
+    if (has_unit && breach_unit_factor(ctx, p->unit, p->unit, &factor)) {
+      char why[MESSAGE_PART_BYTES];
+      snprintf(why, sizeof why, "%s", breach_error_message(ctx));
+      return BREACH_ERROR(ctx, code, "%s: parameter '%s' has unit '%s' in "
+                          "the schema: %s", owner, p->name, p->unit, why);
+    }
     BREACH_CHECK(!isnan(p->min) && !isnan(p->max) && p->min <= p->max, ctx,
-                 BREACH_ERR_INTERNAL, "%s: parameter '%s' has an empty range",
+                 code, "%s: parameter '%s' has an empty range",
                  owner, p->name);
   }
   return BREACH_OK;
-}
-
-static const char *unit_suffix(const char *unit)
-{
-  return unit && *unit && strcmp(unit, "1") != 0 ? unit : NULL;
 }
 
 /* Range check of one number; (0, 0) is unbounded, an infinite end is
@@ -349,6 +357,29 @@ static const char *skip_prefix(const char *msg, const char *prefix)
              : msg;
 }
 
+/* Parse the default of schema entry `s` into v->def and v->node.  A
+ * default is no file: its nodes are located as "the default of
+ * <owner>.<name> ('<text>')", after the scene node `at` of the plugin when
+ * there is one, so that a plugin's message about a value it did not get
+ * from the scene says where the plugin is and which default it used. */
+static int parse_default(breach_ctx *ctx, const struct breach_param *s,
+                         const char *owner, const breach_snode *at,
+                         struct value *v)
+{
+  char label[MESSAGE_PART_BYTES * 2];
+  if (at)
+    snprintf(label, sizeof label, "%s: the default of %s.%s ('%.*s')",
+             breach_snode_where(at), owner, s->name, MESSAGE_PART_BYTES / 4,
+             s->def);
+  else
+    snprintf(label, sizeof label, "the default of %s.%s ('%.*s')", owner,
+             s->name, MESSAGE_PART_BYTES / 4, s->def);
+  BREACH_CALL(breach_scene_parse_labelled(ctx, label, s->def, strlen(s->def),
+                                          &v->def));
+  v->node = breach_scene_root(v->def);
+  return BREACH_OK;
+}
+
 /* Fill value i from the map or the default. */
 static int fill_value(breach_params *p, size_t i, const breach_snode *map,
                       breach_instance_maker maker, void *user)
@@ -366,17 +397,17 @@ static int fill_value(breach_params *p, size_t i, const breach_snode *map,
       snprintf(detail, sizeof detail, " (%s [%s])", s->doc, unit);
     else if (s->doc)
       snprintf(detail, sizeof detail, " (%s)", s->doc);
-    if (map)
+    const breach_snode *at = map ? map : p->at;
+    if (at)
       return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: %s: missing required "
-                          "parameter '%s'%s", breach_snode_where(map), p->owner,
+                          "parameter '%s'%s", breach_snode_where(at), p->owner,
                           s->name, detail);
     return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: missing required parameter "
                         "'%s'%s", p->owner, s->name, detail);
   }
-  int rc = breach_scene_parse(ctx, DEFAULT_SCENE_NAME, s->def, strlen(s->def),
-                              &v->def);
+  const breach_snode *at = map ? map : p->at;
+  int rc = parse_default(ctx, s, p->owner, at, v);
   if (rc == BREACH_OK) {
-    v->node = breach_scene_root(v->def);
     if (s->type == BREACH_PARAM_DOUBLE && default_infinity(s->def, &v->d))
       rc = check_range(ctx, s, v->node, p->owner, s->name, v->d);
     else
@@ -399,10 +430,53 @@ int breach_params_create(breach_ctx *ctx, const struct breach_param *schema,
                          breach_instance_maker maker, void *maker_user,
                          breach_params **params)
 {
+  return breach_params_create_at(ctx, schema, map, NULL, owner, maker,
+                                 maker_user, params);
+}
+
+int breach_schema_check(breach_ctx *ctx, const struct breach_param *schema,
+                        const char *owner)
+{
+  size_t n = schema_size(schema);
+  BREACH_CALL(check_schema(ctx, schema, n, owner, BREACH_ERR_ABI));
+  for (size_t i = 0; i < n; i++) {
+    const struct breach_param *s = &schema[i];
+    /* nested plugins are created, and checked, with their owner */
+    if (!s->def || s->type == BREACH_PARAM_PLUGIN) continue;
+    struct value v = {0};
+    int rc = parse_default(ctx, s, s->name, NULL, &v);
+    if (rc == BREACH_OK) {
+      if (s->type == BREACH_PARAM_DOUBLE && default_infinity(s->def, &v.d))
+        rc = BREACH_OK;
+      else
+        rc = convert(ctx, s, &v, s->name, NULL, NULL);
+    }
+    if (rc && rc != BREACH_ERR_NOMEM) {
+      const char *msg = breach_error_message(ctx);
+      if (v.node) msg = skip_prefix(msg, breach_snode_where(v.node));
+      msg = skip_prefix(skip_prefix(msg, s->name), s->name);
+      char why[MESSAGE_PART_BYTES * 2];
+      snprintf(why, sizeof why, "%s", msg);
+      rc = BREACH_ERROR(ctx, BREACH_ERR_ABI, "%s: parameter '%s': invalid "
+                        "default '%s' in the plugin's schema: %s", owner,
+                        s->name, s->def, why);
+    }
+    free(v.vec);
+    breach_scene_destroy(&v.def);
+    if (rc) return rc;
+  }
+  return BREACH_OK;
+}
+
+int breach_params_create_at(breach_ctx *ctx, const struct breach_param *schema,
+                            const breach_snode *map, const breach_snode *at,
+                            const char *owner, breach_instance_maker maker,
+                            void *maker_user, breach_params **params)
+{
   *params = NULL;
   owner = owner ? owner : "(unnamed)";
   size_t n = schema_size(schema);
-  BREACH_CALL(check_schema(ctx, schema, n, owner));
+  BREACH_CALL(check_schema(ctx, schema, n, owner, BREACH_ERR_INTERNAL));
   if (breach_snode_kind(map) == BREACH_SNODE_NULL) map = NULL;
   BREACH_CHECK(!map || breach_snode_kind(map) == BREACH_SNODE_MAP, ctx,
                BREACH_ERR_INPUT, "%s: %s: expected a map of parameters "
@@ -414,6 +488,7 @@ int breach_params_create(breach_ctx *ctx, const struct breach_param *schema,
   p->ctx = ctx;
   p->schema = schema;
   p->n = n;
+  p->at = at;
   p->v = breach_calloc(ctx, n ? n : 1, sizeof *p->v);
   p->owner = breach_strdup(ctx, owner);
   int rc = p->v && p->owner ? BREACH_OK : BREACH_ERR_NOMEM;

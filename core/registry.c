@@ -1,10 +1,23 @@
 /* Plugin registry: plugins are shared objects named <kind>-<name>.so on the
  * context's search path, loaded with libltdl, each exporting one entry that
- * returns a versioned descriptor. */
+ * returns a versioned descriptor.
+ *
+ * Binding is immediate.  libltdl's dlopen loader always asks for lazy
+ * binding (RTLD_LAZY where it exists) and has no advise to ask for more, so
+ * a plugin calling a function nobody defines would load, pass `breach
+ * check`, and kill the process at its first call with the dynamic loader's
+ * message.  Each file is therefore first opened with dlopen(RTLD_NOW |
+ * RTLD_LOCAL), which resolves every symbol or refuses the file with a
+ * reason naming the symbol; that handle is held as long as libltdl's,
+ * whose open then finds the object already loaded and bound.  libltdl
+ * stays the loader of record (handles, symbol lookup, its search rules). */
 #include "registry.h"
 
 #include <dirent.h>
+#include <dlfcn.h>
 #include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -18,8 +31,31 @@
 
 #define PLUGIN_SUFFIX ".so"
 
+/* Largest state a plugin may ask the kernel to allocate [bytes]: 1 GiB.
+ * The state holds a plugin's parameters, handles and small per-instance
+ * tables; data that grows with the mesh go in fields or in memory the
+ * plugin allocates once it has seen the mesh.  A larger size is a bug (an
+ * uninitialised or negative size converted to size_t) and is refused when
+ * the plugin is loaded, not met as an allocation failure at run time. */
+#define PLUGIN_STATE_MAX_BYTES ((size_t)1 << 30)
+
+/* The two handles of one open plugin: libltdl's, and the dlopen handle
+ * that bound it immediately (see the top of this file). */
+struct handle {
+  lt_dlhandle lt;
+  void *bound;
+};
+
+static void handle_close(struct handle *h)
+{
+  if (h->lt) lt_dlclose(h->lt);
+  if (h->bound) dlclose(h->bound);
+  h->lt = NULL;
+  h->bound = NULL;
+}
+
 struct loaded {
-  lt_dlhandle handle;
+  struct handle handle;
   char *path;
   const struct breach_plugin *plugin;
 };
@@ -81,7 +117,7 @@ void breach_registry_free(struct breach_registry *reg)
 {
   if (!reg) return;
   for (size_t i = 0; i < reg->n; i++) {
-    if (reg->items[i].handle) lt_dlclose(reg->items[i].handle);
+    handle_close(&reg->items[i].handle);
     free(reg->items[i].path);
   }
   free(reg->items);
@@ -121,6 +157,11 @@ static int check_methods(breach_ctx *ctx, const struct breach_plugin *p,
     BREACH_CHECK(fn, ctx, BREACH_ERR_ABI, "%s plugin '%s' (%s) has no %s "
                  "method", k->name, p->name, path, k->required[i].name);
   }
+  BREACH_CHECK(head->state_size <= PLUGIN_STATE_MAX_BYTES, ctx, BREACH_ERR_ABI,
+               "%s plugin '%s' (%s) asks for %zu bytes of state, more than "
+               "the %zu a plugin may have (data that grow with the mesh go "
+               "in fields)", k->name, p->name, path, head->state_size,
+               PLUGIN_STATE_MAX_BYTES);
   for (const struct breach_param *q = p->params; q && q->name; q++) {
     size_t n = strlen(q->name);
     bool deg = n > 4 && strcmp(q->name + n - 4, "_deg") == 0;
@@ -128,32 +169,88 @@ static int check_methods(breach_ctx *ctx, const struct breach_plugin *p,
                  "plugin '%s' (%s): parameter '%s': angles, and only angles, "
                  "are named *_deg", p->name, path, q->name);
   }
-  return BREACH_OK;
+  char owner[1024];
+  snprintf(owner, sizeof owner, "%s plugin '%s' (%s)", k->name, p->name, path);
+  int rc = breach_schema_check(ctx, p->params, owner);
+  if (rc && rc != BREACH_ERR_NOMEM) {
+    char why[2048];
+    snprintf(why, sizeof why, "%s", breach_error_message(ctx));
+    rc = BREACH_ERROR(ctx, rc, "%s (the plugin needs fixing, not the scene)",
+                      why);
+  }
+  return rc;
+}
+
+/* Why `path` cannot be a shared object, read from its first bytes, or
+ * NULL when it starts like an ELF file. */
+static const char *not_elf(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL; /* dlopen says why */
+  unsigned char magic[4];
+  size_t n = fread(magic, 1, sizeof magic, f);
+  fclose(f);
+  if (n == 0) return "an empty file";
+  if (n < sizeof magic || memcmp(magic, "\177ELF", sizeof magic) != 0)
+    return "no ELF header";
+  return NULL;
+}
+
+/* Bind every symbol of `path` now (see the top of this file). */
+static int bind_now(breach_ctx *ctx, const char *path, void **bound)
+{
+  const char *why = not_elf(path);
+  BREACH_CHECK(!why, ctx, BREACH_ERR_PLUGIN, "'%s' is not a shared object "
+               "(%s)", path, why);
+  dlerror();
+  *bound = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+  if (*bound) return BREACH_OK;
+  const char *msg = dlerror();
+  msg = msg ? msg : "unknown reason";
+  /* glibc says "<path>: <reason>"; the path is in our message already */
+  size_t n = strlen(path);
+  if (strncmp(msg, path, n) == 0 && strncmp(msg + n, ": ", 2) == 0) msg += n + 2;
+  if (strstr(msg, "undefined symbol"))
+    return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "cannot load plugin '%s': %s "
+                        "(a plugin may call only the kernel and the "
+                        "libraries it links)", path, msg);
+  if (strstr(msg, "invalid ELF header") || strstr(msg, "file too short"))
+    return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "'%s' is not a shared object "
+                        "(%s)", path, msg);
+  return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "cannot load plugin '%s': %s",
+                      path, msg);
 }
 
 /* Open one file and check what it exports.  On success *out holds the
- * handle and descriptor; the handle stays open. */
-static int open_plugin(breach_ctx *ctx, const char *path, lt_dlhandle *out,
+ * handles and *plugin the descriptor; the handles stay open. */
+static int open_plugin(breach_ctx *ctx, const char *path, struct handle *out,
                        const struct breach_plugin **plugin)
 {
-  *out = NULL;
+  *out = (struct handle){0};
   *plugin = NULL;
+  struct handle h = {0};
+  BREACH_CALL(bind_now(ctx, path, &h.bound));
   lt_dladvise advise;
-  if (lt_dladvise_init(&advise) || lt_dladvise_local(&advise))
+  if (lt_dladvise_init(&advise) || lt_dladvise_local(&advise)) {
+    handle_close(&h);
     return BREACH_ERROR(ctx, BREACH_ERR_EXTERNAL, "libltdl: %s", lt_dlerror());
-  lt_dlhandle h = lt_dlopenadvise(path, advise);
+  }
+  h.lt = lt_dlopenadvise(path, advise);
   lt_dladvise_destroy(&advise);
-  if (!h)
-    return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "cannot load plugin '%s': %s",
-                        path, lt_dlerror());
+  if (!h.lt) {
+    int rc = BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "cannot load plugin '%s': "
+                          "libltdl: %s", path, lt_dlerror());
+    handle_close(&h);
+    return rc;
+  }
   typedef const struct breach_plugin *(*entry_fn)(void);
-  void *sym = lt_dlsym(h, BREACH_PLUGIN_SYMBOL);
+  void *sym = lt_dlsym(h.lt, BREACH_PLUGIN_SYMBOL);
   entry_fn entry = NULL;
   /* POSIX guarantees a data pointer from dlsym converts to a function
    * pointer; ISO C does not, hence the copy. */
   memcpy(&entry, &sym, sizeof entry);
   if (!entry) {
-    lt_dlclose(h);
+    handle_close(&h);
     return BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "'%s' is not a breach plugin: "
                         "it exports no %s", path, BREACH_PLUGIN_SYMBOL);
   }
@@ -175,11 +272,26 @@ static int open_plugin(breach_ctx *ctx, const char *path, lt_dlhandle *out,
   else
     rc = check_methods(ctx, p, path);
   if (rc) {
-    lt_dlclose(h);
+    handle_close(&h);
     return rc;
   }
   *out = h;
   *plugin = p;
+  return BREACH_OK;
+}
+
+/* A plugin's file is named after what it holds: "<kind>-<name>.so". */
+static int check_file_name(breach_ctx *ctx, const char *path,
+                           const struct breach_plugin *p)
+{
+  const char *base = strrchr(path, '/');
+  base = base ? base + 1 : path;
+  char want[512];
+  snprintf(want, sizeof want, BREACH_PLUGIN_FILE_FMT PLUGIN_SUFFIX,
+           breach_kind_name(p->kind), p->name);
+  BREACH_CHECK(strcmp(base, want) == 0, ctx, BREACH_ERR_PLUGIN, "plugin file "
+               "'%s' holds %s plugin '%s', which belongs in a file named %s",
+               path, breach_kind_name(p->kind), p->name, want);
   return BREACH_OK;
 }
 
@@ -250,23 +362,19 @@ int breach_registry_load(breach_ctx *ctx, enum breach_kind kind,
     char path[4096];
     snprintf(path, sizeof path, "%s/%s", breach_ctx_plugin_path(ctx, i), file);
     if (!is_file(path)) continue;
-    lt_dlhandle h;
+    struct handle h;
     const struct breach_plugin *p;
     BREACH_CALL(open_plugin(ctx, path, &h, &p));
-    if (p->kind != kind || strcmp(p->name, name) != 0) {
-      /* the descriptor lives in the file: say what it holds before
-       * closing it */
-      int rc = BREACH_ERROR(ctx, BREACH_ERR_PLUGIN, "plugin file '%s' holds "
-                            "%s plugin '%s', not %s plugin '%s'", path,
-                            breach_kind_name(p->kind), p->name, kname, name);
-      lt_dlclose(h);
+    int rc = check_file_name(ctx, path, p);
+    if (rc) {
+      handle_close(&h);
       return rc;
     }
     if (reg->n == reg->cap) {
       size_t cap = reg->cap ? 2 * reg->cap : 8;
       struct loaded *items = breach_realloc(ctx, reg->items, cap, sizeof *items);
       if (!items) {
-        lt_dlclose(h);
+        handle_close(&h);
         return BREACH_ERR_NOMEM;
       }
       reg->items = items;
@@ -354,12 +462,15 @@ int breach_registry_scan(breach_ctx *ctx, breach_scan_fn fn, void *user)
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", dir, files[k]);
         struct breach_plugin_entry entry = {.path = path};
-        lt_dlhandle h;
+        struct handle h;
         const struct breach_plugin *p;
-        if (open_plugin(ctx, path, &h, &p) == 0) {
+        int orc = open_plugin(ctx, path, &h, &p);
+        if (orc == 0 && (orc = check_file_name(ctx, path, p)) != 0)
+          handle_close(&h);
+        if (orc == 0) {
           entry.plugin = p;
           fn(user, &entry);
-          lt_dlclose(h);
+          handle_close(&h);
         } else {
           entry.error = breach_error_message(ctx);
           fn(user, &entry);
@@ -439,14 +550,23 @@ int breach_instance_create_from(breach_ctx *ctx,
                                 const breach_snode *params, const char *owner,
                                 struct breach_instance **out)
 {
+  return breach_instance_create_at(ctx, plugin, params, NULL, owner, out);
+}
+
+int breach_instance_create_at(breach_ctx *ctx,
+                              const struct breach_plugin *plugin,
+                              const breach_snode *params,
+                              const breach_snode *at, const char *owner,
+                              struct breach_instance **out)
+{
   *out = NULL;
   struct instance *inst = breach_calloc(ctx, 1, sizeof *inst);
   if (!inst) return BREACH_ERR_NOMEM;
   inst->pub.plugin = plugin;
   inst->pub.ctx = ctx;
   breach_params *p = NULL;
-  int rc = breach_params_create(ctx, plugin->params, params, owner,
-                                make_instance, ctx, &p);
+  int rc = breach_params_create_at(ctx, plugin->params, params, at, owner,
+                                   make_instance, ctx, &p);
   inst->pub.params = p;
   const struct breach_methods *head = breach_plugin_head(plugin);
   if (!rc) {
@@ -502,7 +622,7 @@ int breach_instance_create(breach_ctx *ctx, enum breach_kind kind,
     snprintf(msg, sizeof msg, "%s", breach_error_message(ctx));
     return BREACH_ERROR(ctx, rc, "%s: %s", breach_snode_where(node), msg);
   }
-  return breach_instance_create_from(ctx, plugin, params, name, inst);
+  return breach_instance_create_at(ctx, plugin, params, node, name, inst);
 }
 
 void breach_instance_destroy(struct breach_instance **pinst)

@@ -42,6 +42,14 @@ int breach_instance_create_from(breach_ctx *ctx,
                                 const struct breach_plugin *plugin,
                                 const breach_snode *params, const char *owner,
                                 struct breach_instance **inst);
+/* breach_instance_create_from with `at`, the scene node that named the
+ * plugin, as the location of messages when `params` is NULL (see
+ * breach_params_create_at). */
+int breach_instance_create_at(breach_ctx *ctx,
+                              const struct breach_plugin *plugin,
+                              const breach_snode *params,
+                              const breach_snode *at, const char *owner,
+                              struct breach_instance **inst);
 /* Call a module's or transfer's init with its environment (laws: done by
  * breach_instance_create_from).  From then on breach_instance_destroy calls
  * the plugin's destroy, also when init failed.  A failure without a

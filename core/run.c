@@ -336,7 +336,7 @@ static int read_entry(breach_run *run, const breach_snode *node,
     return BREACH_ERROR(ctx, rc, "%s: %s", breach_snode_where(plugin_node), msg);
   }
   const breach_snode *params = breach_snode_get(node, "params");
-  return breach_instance_create_from(ctx, plugin, params, *name, inst);
+  return breach_instance_create_at(ctx, plugin, params, node, *name, inst);
 }
 
 /* `subcycle: {policy: ...}` of a module entry. */

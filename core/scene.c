@@ -48,6 +48,7 @@ struct breach_scene {
   breach_snode *root;
   const char *name;
   const char *dir;
+  bool labelled; /* every node's location is `name` (no line, no column) */
 };
 
 static void *arena_alloc(breach_ctx *ctx, breach_scene *s, size_t bytes)
@@ -118,6 +119,10 @@ static breach_snode *node_new(struct builder *b, enum breach_snode_kind kind,
   n->kind = kind;
   n->line = (int)(mark->line < INT_MAX ? mark->line + 1 : INT_MAX);
   n->col = (int)(mark->column < INT_MAX ? mark->column + 1 : INT_MAX);
+  if (b->scene->labelled) {
+    n->where = b->scene->name;
+    return n;
+  }
   int len = snprintf(NULL, 0, "%s:%d:%d", b->scene->name, n->line, n->col);
   char *where = arena_alloc(b->ctx, b->scene, (size_t)len + 1);
   if (!where) return NULL;
@@ -389,14 +394,15 @@ static int scene_new(breach_ctx *ctx, const char *name, breach_scene **out)
   return s->dir ? BREACH_OK : BREACH_ERR_NOMEM;
 }
 
-int breach_scene_parse(breach_ctx *ctx, const char *name, const char *text,
-                       size_t len, breach_scene **scene)
+static int parse_text(breach_ctx *ctx, const char *name, bool labelled,
+                      const char *text, size_t len, breach_scene **scene)
 {
   *scene = NULL;
   breach_scene *s = NULL;
   int rc = scene_new(ctx, name, &s);
   if (rc == BREACH_OK) {
     s->dir = ".";
+    s->labelled = labelled;
     struct builder b = {.ctx = ctx, .scene = s, .text = text, .len = len};
     rc = build(&b);
   }
@@ -406,6 +412,19 @@ int breach_scene_parse(breach_ctx *ctx, const char *name, const char *text,
   }
   *scene = s;
   return BREACH_OK;
+}
+
+int breach_scene_parse(breach_ctx *ctx, const char *name, const char *text,
+                       size_t len, breach_scene **scene)
+{
+  return parse_text(ctx, name, false, text, len, scene);
+}
+
+int breach_scene_parse_labelled(breach_ctx *ctx, const char *label,
+                                const char *text, size_t len,
+                                breach_scene **scene)
+{
+  return parse_text(ctx, label, true, text, len, scene);
 }
 
 /* The whole file in memory, NUL-terminated. */

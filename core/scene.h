@@ -10,6 +10,11 @@
 /* Parse YAML text; `name` is used in locations (tests, fuzzing). */
 int breach_scene_parse(breach_ctx *ctx, const char *name, const char *text,
                        size_t len, breach_scene **scene);
+/* Parse YAML text that is no file (a schema's default): every node's
+ * location is `label` itself, without a line and a column. */
+int breach_scene_parse_labelled(breach_ctx *ctx, const char *label,
+                                const char *text, size_t len,
+                                breach_scene **scene);
 
 /* Every key of `map` must be one of `keys` (NULL-terminated); otherwise
  * "file:line:col: unknown key 'dt_mx' in time (did you mean 'dt_max'?)".
@@ -56,6 +61,21 @@ int breach_params_create(breach_ctx *ctx, const struct breach_param *schema,
                          const breach_snode *map, const char *owner,
                          breach_instance_maker maker, void *maker_user,
                          breach_params **params);
+/* breach_params_create for a plugin given without a parameter map (a bare
+ * name, `resistance: forchheimer`, or an entry without `params`): `at`, the
+ * scene node that named it, is the location of a missing required
+ * parameter and of messages about defaults.  `at` NULL: `map`. */
+int breach_params_create_at(breach_ctx *ctx, const struct breach_param *schema,
+                            const breach_snode *map, const breach_snode *at,
+                            const char *owner, breach_instance_maker maker,
+                            void *maker_user, breach_params **params);
+/* Check a plugin's schema as the registry loads it: names given once, known
+ * types, units and plugin kinds, non-empty ranges and choices, and every
+ * default valid (parsed and converted as a scene value would be, nested
+ * plugins excepted).  `owner` names the plugin and its file; the message
+ * names the parameter.  BREACH_ERR_ABI. */
+int breach_schema_check(breach_ctx *ctx, const struct breach_param *schema,
+                        const char *owner);
 /* The schema entry of parameter `name`, or NULL when the schema has none. */
 const struct breach_param *breach_params_entry(const breach_params *p,
                                                const char *name);

@@ -5,7 +5,7 @@
 
 plugin_c_args = []
 
-# name : [sources, extra dependencies, install]
+# name : [sources, extra dependencies, install, (extra C arguments)]
 breach_plugins = {
   'resistance-darcy' : [files('resistance/darcy.c'), [], true],
   'resistance-ergun' : [files('resistance/ergun.c'), [], true],
@@ -28,6 +28,15 @@ breach_plugins = {
   'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
   'resistance-test-abi' : [files('test/abi-law.c'), [], false],
   'resistance-test-future' : [files('test/future-table.c'), [], false],
+  'resistance-test-unresolved' : [files('test/unresolved.c'), [], false],
+  'resistance-test-bad-default' : [files('test/broken-law.c'), [], false,
+                                   ['-DBROKEN_LAW=BROKEN_DEFAULT']],
+  'resistance-test-bad-twice' : [files('test/broken-law.c'), [], false,
+                                 ['-DBROKEN_LAW=BROKEN_TWICE']],
+  'resistance-test-bad-unit' : [files('test/broken-law.c'), [], false,
+                                ['-DBROKEN_LAW=BROKEN_UNIT']],
+  'resistance-test-huge-state' : [files('test/broken-law.c'), [], false,
+                                  ['-DBROKEN_LAW=BROKEN_STATE']],
 }
 
 breach_plugin_targets = []
@@ -35,7 +44,7 @@ foreach name, spec : breach_plugins
   breach_plugin_targets += shared_module(name, spec[0],
     name_prefix : '',
     include_directories : inc,
-    c_args : plugin_c_args,
+    c_args : plugin_c_args + spec.get(3, []),
     dependencies : [m_dep, omp_dep] + spec[1],
     gnu_symbol_visibility : 'hidden',
     install : spec[2],

@@ -370,7 +370,9 @@ struct breach_env;
 struct breach_methods {
   uint32_t version;        /* the kind's table version at build time */
   uint32_t size;           /* sizeof the kind's table at build time */
-  size_t state_size;       /* zeroed bytes the kernel allocates for state */
+  size_t state_size;       /* zeroed bytes the kernel allocates for state;
+                              at most 1 GiB (data that grow with the mesh
+                              go in fields), or the plugin is refused */
   /* Read parameters into state; modules and transfers also declare their
    * fields here (no field data exist yet).  Optional for laws, required
    * for modules and transfers. */

@@ -8,6 +8,7 @@
 
 struct listing {
   int usable, unusable, test_abi_refused, test_future_refused;
+  int unresolved_refused;
 };
 
 static void count_entry(void *user, const struct breach_plugin_entry *e)
@@ -22,6 +23,9 @@ static void count_entry(void *user, const struct breach_plugin_entry *e)
     if (strstr(e->path, "resistance-test-future") &&
         strstr(e->error, "method table version 3"))
       l->test_future_refused++;
+    if (strstr(e->path, "resistance-test-unresolved") &&
+        strstr(e->error, "undefined symbol"))
+      l->unresolved_refused++;
   }
 }
 
@@ -57,6 +61,24 @@ int main(void)
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "test-future", &p),
         BREACH_ERR_ABI, "has method table version 3; this kernel knows "
         "versions 2 to 2: update breach");
+  /* refused at load: an unresolved symbol (immediate binding), a broken
+   * schema, a state too large */
+  T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "test-unresolved",
+                                  &p),
+        BREACH_ERR_PLUGIN, "undefined symbol: breach_test_undefined_function");
+  T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE,
+                                  "test-bad-default", &p),
+        BREACH_ERR_ABI, "parameter 'coefficient': invalid default 'fast' in "
+        "the plugin's schema: expected a number, got 'fast'");
+  T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "test-bad-twice",
+                                  &p),
+        BREACH_ERR_ABI, "schema lists parameter 'coefficient' twice");
+  T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "test-bad-unit",
+                                  &p),
+        BREACH_ERR_ABI, "unknown unit 'furlong'");
+  T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE,
+                                  "test-huge-state", &p),
+        BREACH_ERR_ABI, "bytes of state, more than the 1073741824");
   T_ERR(ctx, breach_registry_load(ctx, BREACH_KIND_RESISTANCE, "../x", &p),
         BREACH_ERR_INPUT, "bad resistance plugin name");
 
@@ -65,6 +87,7 @@ int main(void)
   T_CHECK(l.usable >= 7);
   T_CHECK(l.test_abi_refused == 1);
   T_CHECK(l.test_future_refused == 1);
+  T_CHECK(l.unresolved_refused == 1);
 
   T_CHECK(breach_kind_from_name("module") == BREACH_KIND_MODULE);
   T_CHECK(breach_kind_from_name("nope") == 0);
