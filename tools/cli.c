@@ -21,6 +21,10 @@ enum {
   EXIT_INTERRUPTED = 130,
 };
 
+/* Most OpenMP threads --threads accepts: more than the cores of any
+ * shared-memory machine breach runs on, so a larger count is a typo. */
+#define THREADS_MAX 4096
+
 static const char usage_text[] =
   "usage: breach <command> [options]\n"
   "\n"
@@ -70,7 +74,7 @@ __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ..
   fprintf(stderr, "breach: ");
   vfprintf(stderr, fmt, ap);
   va_end(ap);
-  fprintf(stderr, "\n(see breach --help)\n");
+  fprintf(stderr, " (see breach --help)\n");
   return EXIT_USAGE;
 }
 
@@ -151,7 +155,16 @@ static void print_entry(void *user, const struct breach_plugin_entry *e)
 {
   (void)user;
   if (!e->plugin) {
-    printf("%-12s %-22s %-7s %s\n", "?", "(unusable)", "", e->error);
+    /* kind and name as the file name gives them: "<kind>-<name>.so" */
+    const char *base = strrchr(e->path, '/');
+    base = base ? base + 1 : e->path;
+    const char *dash = strchr(base, '-');
+    const char *dot = strrchr(base, '.');
+    int klen = dash ? (int)(dash - base) : 0;
+    int nlen = dash && dot > dash ? (int)(dot - dash - 1) : 0;
+    printf("%-12.*s %-22.*s %-7s unusable: %s\n", klen, base, nlen,
+           dash ? dash + 1 : "", "-", e->error);
+    printf("%-12s %-22s %-7s   %s\n", "", "", "", e->path);
     return;
   }
   const struct breach_plugin *p = e->plugin;
@@ -410,8 +423,9 @@ int main(int argc, char **argv)
     case 't': {
       char *end;
       long v = strtol(optarg, &end, 10);
-      if (*end || v < 0 || v > 4096)
-        return usage_error("--threads takes a whole number, got '%s'", optarg);
+      if (end == optarg || *end || v < 1 || v > THREADS_MAX)
+        return usage_error("--threads takes a whole number from 1 to %d, "
+                           "got '%s'", THREADS_MAX, optarg);
       threads = (int)v;
       break;
     }
