@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <strings.h>
 
 /* Ids are stored in a dense table when the id range is at most this many
@@ -88,6 +89,13 @@ int breach_mesh_read_file(breach_ctx *ctx, const char *path, char **data,
   FILE *f = fopen(path, "rb");
   BREACH_CHECK(f, ctx, BREACH_ERR_IO, "cannot open mesh '%s': %s", path,
                strerror(errno));
+  /* a directory opens, and its "size" would be asked of the allocator */
+  struct stat st;
+  if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    fclose(f);
+    return BREACH_ERROR(ctx, BREACH_ERR_IO, "cannot read mesh '%s': is a "
+                        "directory", path);
+  }
   int rc = BREACH_OK;
   char *buf = NULL;
   long size = -1;
@@ -380,6 +388,85 @@ static int apply_node_sets(breach_ctx *ctx, const struct breach_mesh_raw *raw,
   return rc;
 }
 
+/* Two nodes closer than this fraction of the bounding box's diagonal are
+ * coincident: far below any element size a mesh generator makes, far above
+ * the rounding of coordinates written with 16 significant digits. */
+#define COINCIDENT_NODE_TOL_REL 1e-12
+
+/* A node in the sweep: its x and its raw index. */
+struct sweep_node {
+  double x;
+  breach_idx i;
+};
+
+static int cmp_sweep(const void *a, const void *b)
+{
+  double xa = ((const struct sweep_node *)a)->x;
+  double xb = ((const struct sweep_node *)b)->x;
+  return (xa > xb) - (xa < xb);
+}
+
+/* Coincident nodes with different ids split the mesh where it should be
+ * joined: the elements on either side share no node, and nothing crosses
+ * between them.  The mesh is kept (a deliberate seam is possible), with
+ * one warning giving the count and the first pair.  Nodes sorted by x, each
+ * compared with those following it within the tolerance in x. */
+static int warn_coincident(breach_ctx *ctx, const struct breach_mesh_raw *raw,
+                           const breach_idx *new_index)
+{
+  size_t n = 0;
+  for (breach_idx i = 0; i < raw->n_nodes; i++) n += new_index[i] >= 0;
+  if (n < 2) return BREACH_OK;
+  struct sweep_node *order = breach_calloc(ctx, n, sizeof *order);
+  if (!order) return BREACH_ERR_NOMEM;
+  double lo[3] = {INFINITY, INFINITY, INFINITY};
+  double hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  size_t k = 0;
+  for (breach_idx i = 0; i < raw->n_nodes; i++) {
+    if (new_index[i] < 0) continue;
+    order[k++] = (struct sweep_node){raw->xyz[3 * (size_t)i], i};
+    for (int d = 0; d < 3; d++) {
+      lo[d] = fmin(lo[d], raw->xyz[3 * (size_t)i + (size_t)d]);
+      hi[d] = fmax(hi[d], raw->xyz[3 * (size_t)i + (size_t)d]);
+    }
+  }
+  double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
+                     (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                     (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  double tol = COINCIDENT_NODE_TOL_REL * diag;
+  qsort(order, n, sizeof *order, cmp_sweep);
+  size_t count = 0;
+  breach_idx first_a = -1, first_b = -1;
+  for (size_t a = 0; a < n; a++) {
+    const double *xa = raw->xyz + 3 * (size_t)order[a].i;
+    for (size_t b = a + 1; b < n; b++) {
+      const double *xb = raw->xyz + 3 * (size_t)order[b].i;
+      if (xb[0] - xa[0] > tol) break;
+      double dy = xb[1] - xa[1], dz = xb[2] - xa[2];
+      if (fabs(dy) > tol || fabs(dz) > tol) continue;
+      double dx = xb[0] - xa[0];
+      if (dx * dx + dy * dy + dz * dz > tol * tol) continue;
+      if (count++ == 0) {
+        first_a = order[a].i < order[b].i ? order[a].i : order[b].i;
+        first_b = order[a].i < order[b].i ? order[b].i : order[a].i;
+      }
+    }
+  }
+  free(order);
+  if (count) {
+    char where[BREACH_POINT_TEXT_BYTES];
+    breach_format_point(where, sizeof where, raw->xyz + 3 * (size_t)first_a,
+                        raw->dim);
+    breach_log(ctx, BREACH_LOG_WARN, "mesh", "%s: %zu pair%s of coincident "
+               "nodes (closer than %g m), which split the mesh there: the "
+               "first are nodes %lld and %lld at %s; merge them in the mesh "
+               "generator unless the seam is meant", raw->name, count,
+               count == 1 ? "" : "s", tol, (long long)raw->node_id[first_a],
+               (long long)raw->node_id[first_b], where);
+  }
+  return BREACH_OK;
+}
+
 int breach_mesh_raw_build(breach_ctx *ctx, struct breach_mesh_raw *raw,
                           const struct breach_mesh_options *opts,
                           struct breach_mesh **out)
@@ -413,6 +500,7 @@ int breach_mesh_raw_build(breach_ctx *ctx, struct breach_mesh_raw *raw,
     }
   }
   if (rc == BREACH_OK && dim == 2) rc = check_flat(ctx, raw, new_index);
+  if (rc == BREACH_OK) rc = warn_coincident(ctx, raw, new_index);
   if (rc == BREACH_OK) rc = breach_mesh_create(ctx, dim, n_used, raw->n_elems, &m);
   if (rc == BREACH_OK) {
     node_id = breach_calloc(ctx, (size_t)n_used, sizeof *node_id);
