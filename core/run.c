@@ -252,6 +252,14 @@ static int read_output_times(breach_run *run, const breach_snode *node)
     if (!run->out_times) return BREACH_ERR_NOMEM;
     size_t len = 0;
     BREACH_CALL(breach_snode_doubles(ctx, times, "s", run->out_times, n, &len));
+    /* a time the run never reaches would be skipped without a word */
+    for (size_t k = 0; k < len; k++)
+      BREACH_CHECK(run->out_times[k] >= run->t_start &&
+                       run->out_times[k] <= run->t_end,
+                   ctx, BREACH_ERR_INPUT, "%s: output.times[%zu] = %g s is "
+                   "outside the run, from time.start = %g s to time.end = "
+                   "%g s", breach_snode_where(breach_snode_at(times, k)), k,
+                   run->out_times[k], run->t_start, run->t_end);
     run->n_out_times = len;
     qsort(run->out_times, len, sizeof(double), cmp_double);
   }
