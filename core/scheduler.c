@@ -187,8 +187,9 @@ static int stable_dt(breach_run *run, double *dt)
 }
 
 /* A fatal status from a module or transfer: keep its message and say who
- * failed and when. */
-static int report_failure(breach_run *run, int rc, const char *who, double t)
+ * failed, where its scene entry is, and when. */
+static int report_failure(breach_run *run, int rc, const breach_snode *node,
+                          const char *who, double t)
 {
   breach_ctx *ctx = run->ctx;
   char msg[1024];
@@ -197,8 +198,8 @@ static int report_failure(breach_run *run, int rc, const char *who, double t)
                                       : breach_status_text(rc));
   int code = breach_error_code(ctx) ? breach_error_code(ctx) : rc;
   breach_error_set(ctx, code < 0 ? code : BREACH_ERR_SOLVER, __FILE__,
-                   __LINE__, __func__, "%s failed in the step from t = %g s: "
-                   "%s", who, t, msg);
+                   __LINE__, __func__, "%s: %s failed in the step from t = "
+                   "%g s: %s", breach_snode_where(node), who, t, msg);
   return rc < 0 ? rc : BREACH_ERR_SOLVER;
 }
 
@@ -225,7 +226,8 @@ static int sweep(breach_run *run, double dt, bool cycle_end, char *why,
         snprintf(why, why_size, "module '%s' rejected the step", mod->name);
         return BREACH_RETRY;
       }
-      if (rc < 0) return report_failure(run, rc, mod->name, mod->t_last);
+      if (rc < 0) return report_failure(run, rc, mod->env.node, mod->name,
+                                        mod->t_last);
       for (size_t f = 0; f < breach_fields_count(run->fields); f++) {
         breach_field *field = breach_fields_at(run->fields, f);
         if (!(breach_field_access(field) & BREACH_FIELD_WRITE)) continue;
@@ -248,7 +250,8 @@ static int sweep(breach_run *run, double dt, bool cycle_end, char *why,
         snprintf(why, why_size, "transfer '%s' rejected the step", tr->name);
         return BREACH_RETRY;
       }
-      if (rc < 0) return report_failure(run, rc, tr->name, run->clock.t);
+      if (rc < 0) return report_failure(run, rc, tr->env.node, tr->name,
+                                        run->clock.t);
     }
   }
   *who = -1;
@@ -494,13 +497,15 @@ static int rollback(breach_run *run)
     struct run_module *mod = &run->modules[i];
     if (!mod->advanced || !BREACH_HAS(mod->m, rollback)) continue;
     int rc = mod->m->rollback(mod->inst->state, mod->t_last);
-    if (rc) return report_failure(run, rc, mod->name, mod->t_last);
+    if (rc) return report_failure(run, rc, mod->env.node, mod->name,
+                                  mod->t_last);
   }
   for (size_t k = 0; k < run->n_transfers; k++) {
     struct run_transfer *tr = &run->transfers[k];
     if (!tr->applied || !BREACH_HAS(tr->m, rollback)) continue;
     int rc = tr->m->rollback(tr->inst->state, run->clock.t);
-    if (rc) return report_failure(run, rc, tr->name, run->clock.t);
+    if (rc) return report_failure(run, rc, tr->env.node, tr->name,
+                                  run->clock.t);
   }
   return BREACH_OK;
 }
@@ -522,7 +527,8 @@ static int accept(breach_run *run, double t_new)
       mod->since = 0;
       if (BREACH_HAS(mod->m, accept)) {
         int rc = mod->m->accept(mod->inst->state, t_new);
-        if (rc) return report_failure(run, rc, mod->name, run->clock.t);
+        if (rc) return report_failure(run, rc, mod->env.node, mod->name,
+                                      run->clock.t);
       }
     } else {
       mod->since++;
@@ -532,7 +538,8 @@ static int accept(breach_run *run, double t_new)
     struct run_transfer *tr = &run->transfers[k];
     if (!tr->applied || !BREACH_HAS(tr->m, accept)) continue;
     int rc = tr->m->accept(tr->inst->state, t_new);
-    if (rc) return report_failure(run, rc, tr->name, run->clock.t);
+    if (rc) return report_failure(run, rc, tr->env.node, tr->name,
+                                  run->clock.t);
   }
   return breach_output_probe(run->out, t_new);
 }
