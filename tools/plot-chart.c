@@ -58,6 +58,40 @@ static const double palette[][3] = {
 /* ------------------------------------------------------------------------ */
 /* CSV */
 
+/* Longest excerpt of a bad line quoted in a message [bytes of the line]. */
+#define CSV_EXCERPT_BYTES 40
+
+/* The first bytes of line (len bytes, may hold NULs) for a one-line
+ * message: printable ASCII as is, anything else as \xNN, "..." when cut. */
+static const char *csv_excerpt(char *out, size_t size, const char *line,
+                               size_t len)
+{
+  size_t used = 0;
+  out[0] = '\0';
+  while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) len--;
+  for (size_t i = 0; i < len && i < CSV_EXCERPT_BYTES && used + 5 < size; i++) {
+    unsigned char c = (unsigned char)line[i];
+    if (c >= 0x20 && c < 0x7f && c != '\\')
+      out[used++] = (char)c;
+    else
+      used += (size_t)snprintf(out + used, size - used, "\\x%02x", c);
+    out[used] = '\0';
+  }
+  if (len > CSV_EXCERPT_BYTES && used + 4 < size) strcat(out, "...");
+  return out;
+}
+
+/* Whether a header line holds text only (a binary file does not). */
+static bool printable(const char *line, size_t len)
+{
+  for (size_t i = 0; i < len; i++) {
+    unsigned char c = (unsigned char)line[i];
+    if ((c < 0x20 && c != '\t' && c != '\r' && c != '\n') || c == 0x7f)
+      return false;
+  }
+  return true;
+}
+
 static bool parse_numbers(char *line, double *v, size_t max, size_t *n)
 {
   *n = 0;
@@ -133,7 +167,17 @@ static int read_impl(breach_ctx *ctx, FILE *f, struct breach_csv *csv)
       rc = BREACH_ERR_NOMEM;
       break;
     }
-    bool numeric = parse_numbers(p, vals, csv->names ? max : CSV_COLS_MAX, &n);
+    size_t plen = (size_t)len - (size_t)(p - line);
+    char excerpt[CSV_EXCERPT_BYTES * 4 + 8];
+    bool numeric = printable(p, plen) &&
+                   parse_numbers(p, vals, csv->names ? max : CSV_COLS_MAX, &n);
+    if (!csv->names && !numeric && !printable(p, plen)) {
+      rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s:%zu: not a CSV file: the "
+                        "first line is no header of column names ('%s')",
+                        csv->path, lineno,
+                        csv_excerpt(excerpt, sizeof excerpt, p, plen));
+      break;
+    }
     if (!csv->names && numeric && n > CSV_COLS_MAX) {
       rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s:%zu: more than %d columns",
                         csv->path, lineno, CSV_COLS_MAX);
@@ -145,9 +189,10 @@ static int read_impl(breach_ctx *ctx, FILE *f, struct breach_csv *csv)
     }
     if (!numeric || n != csv->n_cols) {
       rc = BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s:%zu: expected %zu numbers "
-                        "separated by commas (columns %s%s...)", csv->path,
-                        lineno, csv->n_cols, csv->names[0],
-                        csv->n_cols > 1 ? ", " : "");
+                        "separated by commas (columns %s%s...), got '%s'",
+                        csv->path, lineno, csv->n_cols, csv->names[0],
+                        csv->n_cols > 1 ? ", " : "",
+                        csv_excerpt(excerpt, sizeof excerpt, p, plen));
       break;
     }
     if (csv->n_rows == rows_cap) {
