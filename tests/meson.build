@@ -28,6 +28,15 @@ test('unit/cli', find_program('cli/cli.sh'),
   depends : breach_plugin_targets,
   timeout : 300)
 
+# Every bad input of tests/data/bad and of the command line: one line, a
+# location, a nonzero exit status below 128.
+test('unit/bad-input', find_program('cli/bad-input.sh'),
+  args : [breach_exe],
+  env : test_env,
+  suite : 'unit',
+  depends : breach_plugin_targets,
+  timeout : 300)
+
 # breach plot and breach report on the demo run, and their bad inputs.
 plot_cli_env = test_env
 plot_cli_env.set('LSAN_OPTIONS', 'suppressions=' +

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The breach command end to end: the demo runs, listings work, and every
-# bad input of tests/data/bad gets exactly one error line with its location
-# and exit status 1.  Usage: cli.sh BREACH_BINARY
+# The breach command end to end: the demo runs, listings work, unusable
+# plugins are listed as such, warnings about accepted input.  The bad
+# inputs are tests/cli/bad-input.sh.  Usage: cli.sh BREACH_BINARY
 set -u
 breach=$(readlink -f "$1")
 data=${BREACH_TEST_DATA:?}/bad
@@ -20,9 +20,8 @@ if "$breach" -l warn run -p none "${BREACH_SOURCE_ROOT:?}/examples/demo/scene.ya
 else
   fail "demo run failed"
 fi
-# a second run into the same directory is refused, -f allows it
-expect_error "non-empty output" "demo.*not empty" run -p none \
-  "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" -o demo
+# a second run into the same directory is refused (bad-input.sh), -f
+# allows it
 "$breach" -l warn run -p none -f "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" -o demo ||
   fail "--overwrite run failed"
 
@@ -63,29 +62,23 @@ done
 "$breach" rn x.yaml >/dev/null 2>"$tmp/err"
 grep -q "did you mean 'run'" "$tmp/err" || fail "unknown command: no suggestion"
 
-# bad input: one line naming the place, exit status 1
-expect_error "missing scene" "nope.yaml.*No such file" run "$data/nope.yaml"
-expect_error "malformed yaml" "malformed.yaml:[0-9]+:[0-9]+: YAML syntax error" check "$data/malformed.yaml"
-expect_error "unknown key" "unknown-key.yaml:[0-9]+:[0-9]+: .*did you mean 'dt_max'" check "$data/unknown-key.yaml"
-expect_error "wrong type" "wrong-type.yaml:[0-9]+:[0-9]+: .*number" check "$data/wrong-type.yaml"
-expect_error "out of range" "out-of-range.yaml:[0-9]+:[0-9]+: .*reduction" check "$data/out-of-range.yaml"
-expect_error "wrong unit" "wrong-unit.yaml:[0-9]+:[0-9]+: .*kg" check "$data/wrong-unit.yaml"
-expect_error "missing mesh" "no-such-mesh.msh" check "$data/missing-mesh.yaml"
-expect_error "truncated msh" "truncated.msh" check "$data/truncated-mesh.yaml"
-expect_error "corrupt mdpa" "corrupt.mdpa:[0-9]+" check "$data/corrupt-mdpa.yaml"
-expect_error "inverted element" "inverted.msh.*element [0-9]+.*inverted" check "$data/inverted-mesh.yaml"
-expect_error "missing plugin" "missing-plugin.yaml:[0-9]+:[0-9]+: no module plugin 'fluid-levelsett'" check "$data/missing-plugin.yaml"
-expect_error "plugin of another ABI" "abi-plugin.yaml:[0-9]+:[0-9]+: .*ABI 3.0" check "$data/abi-plugin.yaml"
-expect_error "plugin error" "injected error in drop" run -p none -o "$tmp/plugin-error" "$data/plugin-error.yaml"
-expect_error "plugin NaN" "NaN at point" run -p none -o "$tmp/plugin-nan" "$data/plugin-nan.yaml"
-expect_error "two writers of a field" "two-writers.yaml:12:5: field 'decay_u' has two writers: b and a at .*two-writers.yaml:11:5" check "$data/two-writers.yaml"
-expect_error "a read nobody writes" "missing-writer.yaml:[0-9]+:[0-9]+: field 'decay_v', which into reads, has no writer" check "$data/missing-writer.yaml"
-expect_error "reader and writer disagree on components" "mismatched-components.yaml:[0-9]+:[0-9]+: field 'decay_u': into declares 2 components, a at .*:11:5 declares 1" check "$data/mismatched-components.yaml"
-expect_error "reader and writer disagree on location" "mismatched-location.yaml:[0-9]+:[0-9]+: field 'decay_u': into declares it on elements, a at .*:11:5 on nodes" check "$data/mismatched-location.yaml"
-expect_error "binding of an undeclared name" "unknown-binding.yaml:11:[0-9]+: a: fields.decay_x binds a field the plugin does not declare \\(did you mean 'decay_u'" check "$data/unknown-binding.yaml"
-expect_error "binding onto another writer's field" "bound-twice.yaml:[0-9]+:[0-9]+: field 'u_b' has two writers: sum and b" check "$data/bound-twice.yaml"
-expect_error "module key contradicts physics" "physics-disagrees.yaml:15:16: fluid-levelset: density = 1000 kg/m\\^3 disagrees with .*physics-disagrees.yaml:11:18: physics.water_density = 998" check "$data/physics-disagrees.yaml"
-expect_error "water outside the mesh" "fluid-water-outside.yaml:[0-9]+:[0-9]+: fluid-levelset: initial water box 0.*holds no node" run -p none -f -o "$tmp/water-outside" "$data/fluid-water-outside.yaml"
+# bad input (tests/data/bad and the command line): tests/cli/bad-input.sh
+
+# a plugin that cannot load is listed as unusable, with its reason
+grep -q "^resistance *test-unresolved .*unusable: .*undefined symbol: breach_test_undefined_function" "$tmp/plugins" ||
+  fail "breach plugins does not list test-unresolved as unusable"
+grep -q "^resistance *test-huge-state .*unusable: .*bytes of state" "$tmp/plugins" ||
+  fail "breach plugins does not list test-huge-state as unusable"
+
+# coincident nodes: accepted, with one warning naming the first pair
+"$breach" -l warn check "$BREACH_TEST_DATA/coincident-nodes.yaml" >/dev/null 2>"$tmp/err" ||
+  fail "coincident nodes: check failed: $(cat "$tmp/err")"
+if [ "$(grep -c "coincident nodes" "$tmp/err")" -ne 1 ] ||
+   ! grep -q "1 pair of coincident nodes .*nodes 3 and 6 at (1, 1)" "$tmp/err"; then
+  fail "coincident nodes: $(cat "$tmp/err")"
+else
+  echo "ok: coincident nodes: $(cat "$tmp/err")"
+fi
 
 # two instances of one plugin side by side, their fields bound apart
 "$breach" -l warn run -p none -o "$tmp/two" "$BREACH_TEST_DATA/two-instances.yaml" 2>"$tmp/err" ||
