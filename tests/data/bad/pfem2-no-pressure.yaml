@@ -1,14 +1,6 @@
-# Settlement of a vertical rockfill face (thesis section 4.2): a 0.8 m
-# wide, 0.6 m high block of rockfill against the left wall of a 2 m x
-# 0.8 m box of air collapses under gravity and settles to a slope.  The
-# rockfill is the visco-rigid law of the thesis (eq. 2.23-2.27)
-# with phi = 30 deg; PFEM-2 with 3 layers of air solved around it.  About
-# 5 s on one core.  Then:
-#
-#   build/breach plot out/settlement -F rock_velocity --contour rock_phase
-#
-# The slope it settles to (26 deg on this 0.05 m mesh) and why it stands
-# below phi: docs/theory-pfem2.md.
+# The settlement example without its boundaries: pfem2 falls back on the
+# default boundaries, fixes no pressure, and its message must name the
+# module's scene entry and the default it used (not a file "default").
 breach: 1
 title: settlement of a vertical rockfill face
 
