@@ -252,6 +252,14 @@ static int read_output_times(breach_run *run, const breach_snode *node)
     if (!run->out_times) return BREACH_ERR_NOMEM;
     size_t len = 0;
     BREACH_CALL(breach_snode_doubles(ctx, times, "s", run->out_times, n, &len));
+    /* a time the run never reaches would be skipped without a word */
+    for (size_t k = 0; k < len; k++)
+      BREACH_CHECK(run->out_times[k] >= run->t_start &&
+                       run->out_times[k] <= run->t_end,
+                   ctx, BREACH_ERR_INPUT, "%s: output.times[%zu] = %g s is "
+                   "outside the run, from time.start = %g s to time.end = "
+                   "%g s", breach_snode_where(breach_snode_at(times, k)), k,
+                   run->out_times[k], run->t_start, run->t_end);
     run->n_out_times = len;
     qsort(run->out_times, len, sizeof(double), cmp_double);
   }
@@ -336,7 +344,7 @@ static int read_entry(breach_run *run, const breach_snode *node,
     return BREACH_ERROR(ctx, rc, "%s: %s", breach_snode_where(plugin_node), msg);
   }
   const breach_snode *params = breach_snode_get(node, "params");
-  return breach_instance_create_from(ctx, plugin, params, *name, inst);
+  return breach_instance_create_at(ctx, plugin, params, node, *name, inst);
 }
 
 /* `subcycle: {policy: ...}` of a module entry. */
