@@ -25,7 +25,9 @@
 #include "fields.h"
 #include "output.h"
 
+#include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -64,40 +66,124 @@ static size_t mem_pad(size_t n) { return (n + MEM_ALIGN - 1) / MEM_ALIGN * MEM_A
 /* ------------------------------------------------------------------------ */
 /* HDF5 plumbing (shared with output.c through output.h) */
 
+/* HDF5 prints its error stack on stderr at every failure, and again from
+ * its atexit handler when a file cannot be flushed at exit.  The kernel
+ * converts every HDF5 error into its own one-line message instead, so the
+ * printing is turned off for good at the first use. */
+void breach_h5_init(void)
+{
+  static bool done;
+  if (done) return;
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  done = true;
+}
+
 void breach_h5_quiet_begin(struct breach_h5_quiet *q)
 {
-  H5E_auto2_t func = NULL;
-  void *data = NULL;
-  H5Eget_auto2(H5E_DEFAULT, &func, &data);
-  q->func = (void (*)(void))func;
-  q->data = data;
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  breach_h5_init();
+  q->func = NULL;
+  q->data = NULL;
 }
 
-void breach_h5_quiet_end(const struct breach_h5_quiet *q)
-{
-  H5Eset_auto2(H5E_DEFAULT, (H5E_auto2_t)q->func, q->data);
-}
+void breach_h5_quiet_end(const struct breach_h5_quiet *q) { (void)q; }
 
 struct what {
-  char *buf;
-  size_t size;
+  H5E_major_t maj;
+  H5E_minor_t min;
+  char desc[192];
+  char sys[128];   /* the system's message, when HDF5 quotes one */
+  bool any;
 };
 
-/* Walking inward, the last description is the most specific one. */
-static herr_t take_desc(unsigned n, const H5E_error2_t *e, void *user)
+/* Walking inward, the last entry is the most specific one; a system
+ * error ("errno = 28, error message = 'No space left on device'") is
+ * quoted by one of the entries near the bottom. */
+static herr_t take_entry(unsigned n, const H5E_error2_t *e, void *user)
 {
+  (void)n;
   struct what *w = user;
-  if (e->desc && *e->desc) snprintf(w->buf, w->size, "%s", e->desc);
+  w->any = true;
+  w->maj = e->maj_num;
+  w->min = e->min_num;
+  snprintf(w->desc, sizeof w->desc, "%s", e->desc ? e->desc : "");
+  const char *m = e->desc ? strstr(e->desc, "error message = '") : NULL;
+  if (m) {
+    m += strlen("error message = '");
+    size_t len = strcspn(m, "'");
+    if (len >= sizeof w->sys) len = sizeof w->sys - 1;
+    memcpy(w->sys, m, len);
+    w->sys[len] = '\0';
+  }
   return 0;
+}
+
+/* One message of HDF5's error classes, lower-cased at its start. */
+static void h5_msg(hid_t id, char *buf, size_t size)
+{
+  buf[0] = '\0';
+  if (H5Eget_msg(id, NULL, buf, size) < 0) buf[0] = '\0';
+  if (buf[0] && buf[1] && !isupper((unsigned char)buf[1]))
+    buf[0] = (char)tolower((unsigned char)buf[0]);
 }
 
 const char *breach_h5_what(char *buf, size_t size)
 {
-  struct what w = {buf, size};
-  snprintf(buf, size, "unknown HDF5 error");
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, take_desc, &w);
+  struct what w = {0};
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, take_entry, &w);
+  if (!w.any) {
+    snprintf(buf, size, "unknown HDF5 error");
+    return buf;
+  }
+  char maj[96], min[96];
+  h5_msg(w.maj, maj, sizeof maj);
+  h5_msg(w.min, min, sizeof min);
+  if (w.sys[0])
+    snprintf(buf, size, "%s (%s: %s)", w.sys, maj, min);
+  else
+    snprintf(buf, size, "%s (%s: %s)", min[0] ? min : w.desc, maj,
+             w.desc[0] ? w.desc : min);
+  for (char *c = buf; *c; c++)
+    if (*c == '\n' || *c == '\r') *c = ' ';
+  H5Eclear2(H5E_DEFAULT);
   return buf;
+}
+
+/* An injected write fault as an HDF5 error, so that the caller's message
+ * reads as for a real one. */
+static void h5_push_fault(void)
+{
+  H5Eclear2(H5E_DEFAULT);
+  H5Epush2(H5E_DEFAULT, __FILE__, __func__, __LINE__, H5E_ERR_CLS, H5E_IO,
+           H5E_WRITEERROR, "write failed: errno = %d, error message = '%s' "
+           "(injected)", ENOSPC, strerror(ENOSPC));
+}
+
+hid_t breach_h5_fcreate(breach_ctx *ctx, const char *path)
+{
+  if (breach_io_fault(ctx)) {
+    h5_push_fault();
+    return H5I_INVALID_HID;
+  }
+  return H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+}
+
+herr_t breach_h5_dwrite(breach_ctx *ctx, hid_t ds, hid_t type, hid_t mem,
+                        hid_t file, const void *data)
+{
+  if (breach_io_fault(ctx)) {
+    h5_push_fault();
+    return -1;
+  }
+  return H5Dwrite(ds, type, mem, file, H5P_DEFAULT, data);
+}
+
+herr_t breach_h5_fflush(breach_ctx *ctx, hid_t file)
+{
+  if (breach_io_fault(ctx)) {
+    h5_push_fault();
+    return -1;
+  }
+  return H5Fflush(file, H5F_SCOPE_GLOBAL);
 }
 
 static int attr_put(hid_t loc, const char *name, hid_t type, const void *v)
@@ -206,7 +292,7 @@ static int create_impl(breach_checkpoint *cp)
   cp->tmp = breach_calloc(cp->ctx, n, 1);
   if (!cp->tmp) return BREACH_ERR_NOMEM;
   snprintf(cp->tmp, n, "%s.tmp", cp->path);
-  cp->file = H5Fcreate(cp->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  cp->file = breach_h5_fcreate(cp->ctx, cp->tmp);
   if (cp->file < 0) {
     char what[256];
     return BREACH_ERROR(cp->ctx, BREACH_ERR_IO,
@@ -229,9 +315,10 @@ int breach_checkpoint_create(breach_ctx *ctx, const char *path,
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = create_impl(cp);
-  if (rc && cp->tmp && cp->file >= 0) {
-    H5Fclose(cp->file);
+  if (rc && cp->tmp) {
+    if (cp->file >= 0) H5Fclose(cp->file);
     cp->file = H5I_INVALID_HID;
+    H5Eclear2(H5E_DEFAULT);
     unlink(cp->tmp);
   }
   breach_h5_quiet_end(&q);
@@ -302,6 +389,20 @@ int breach_checkpoint_open(breach_ctx *ctx, const char *path,
   return BREACH_OK;
 }
 
+/* Make the finished temporary file durable before it replaces the old
+ * checkpoint, so that a crash or power loss right after the rename finds
+ * either checkpoint whole; then the rename itself (the directory). */
+static int sync_file(breach_checkpoint *cp, const char *path, bool directory)
+{
+  int fd = open(path, directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  int rc = fd >= 0 && (directory || !breach_io_fault(cp->ctx)) &&
+                   fsync(fd) == 0 ? 0 : -1;
+  int e = errno;
+  if (fd >= 0) close(fd);
+  errno = e;
+  return rc;
+}
+
 int breach_checkpoint_close(breach_checkpoint **pcp)
 {
   breach_checkpoint *cp = *pcp;
@@ -311,24 +412,38 @@ int breach_checkpoint_close(breach_checkpoint **pcp)
     checkpoint_free(cp);
     return BREACH_OK;
   }
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  breach_h5_init();
   int rc = BREACH_OK;
-  if (cp->file >= 0 && H5Fclose(cp->file) < 0 && !cp->failed)
+  /* H5Fclose releases the id even when its last flush fails: never close
+   * twice, and a failed write is not flushed again (the file is dropped) */
+  if (cp->file >= 0 && H5Fclose(cp->file) < 0 && !cp->failed && cp->tmp)
     rc = h5_fail(cp, "finish writing");
   cp->file = H5I_INVALID_HID;
-  breach_h5_quiet_end(&q);
+  H5Eclear2(H5E_DEFAULT);
   if (cp->tmp) {
     if (cp->failed) {
       rc = cp->fail_code;
       unlink(cp->tmp);
     } else if (rc) {
       unlink(cp->tmp);
+    } else if (sync_file(cp, cp->tmp, false) != 0) {
+      rc = BREACH_ERROR(cp->ctx, BREACH_ERR_IO,
+                        "checkpoint '%s': cannot write '%s' to disk: %s",
+                        cp->path, cp->tmp, strerror(errno));
+      unlink(cp->tmp);
     } else if (rename(cp->tmp, cp->path) != 0) {
       rc = BREACH_ERROR(cp->ctx, BREACH_ERR_IO,
                         "checkpoint '%s': cannot rename '%s' into place: %s",
                         cp->path, cp->tmp, strerror(errno));
       unlink(cp->tmp);
+    } else {
+      char *dir = breach_strdup(cp->ctx, cp->path);
+      char *slash = dir ? strrchr(dir, '/') : NULL;
+      if (slash) *slash = '\0';
+      if (dir && sync_file(cp, slash ? dir : ".", true) != 0)
+        breach_log(cp->ctx, BREACH_LOG_WARN, "checkpoint", "%s: cannot sync "
+                   "its directory: %s", cp->path, strerror(errno));
+      free(dir);
     }
   }
   checkpoint_free(cp);
@@ -385,8 +500,8 @@ static int write_field(breach_checkpoint *cp, hid_t group, breach_field *f)
     ok = mem >= 0 &&
          H5Sselect_hyperslab(space, H5S_SELECT_SET, start, NULL, count,
                              NULL) >= 0 &&
-         H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT,
-                  breach_field_data(f, k)) >= 0;
+         breach_h5_dwrite(cp->ctx, ds, H5T_NATIVE_DOUBLE, mem, space,
+                          breach_field_data(f, k)) >= 0;
   }
   if (mem >= 0) H5Sclose(mem);
   if (ds >= 0) H5Dclose(ds);
@@ -616,8 +731,8 @@ static int put_impl(breach_checkpoint *cp, const char *key, const void *data,
   hid_t ds = ok ? H5Dcreate2(cp->file, path, H5T_NATIVE_UINT8, space, lcpl,
                              H5P_DEFAULT, H5P_DEFAULT)
                 : H5I_INVALID_HID;
-  ok = ds >= 0 && (bytes == 0 || H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL,
-                                          H5S_ALL, H5P_DEFAULT, data) >= 0);
+  ok = ds >= 0 && (bytes == 0 || breach_h5_dwrite(cp->ctx, ds, H5T_NATIVE_UINT8,
+                                                  H5S_ALL, H5S_ALL, data) >= 0);
   if (ds >= 0) H5Dclose(ds);
   if (lcpl >= 0) H5Pclose(lcpl);
   if (space >= 0) H5Sclose(space);

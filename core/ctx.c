@@ -57,7 +57,29 @@ struct breach_ctx {
 
   struct breach_registry *registry;
   const struct breach_physics_section *physics;
+
+  long fault_write_at;    /* write point that fails (0: none) */
+  long fault_writes;      /* write points passed */
 };
+
+void breach_fault_inject(breach_ctx *ctx, enum breach_fault kind, long n)
+{
+  if (kind != BREACH_FAULT_WRITE) return;
+  ctx->fault_write_at = n > 0 ? n : 0;
+  ctx->fault_writes = 0;
+}
+
+long breach_fault_count(const breach_ctx *ctx) { return ctx->fault_writes; }
+
+bool breach_io_fault(breach_ctx *ctx)
+{
+  if (!ctx) return false;
+  ctx->fault_writes++;
+  if (ctx->fault_write_at == 0 || ctx->fault_writes != ctx->fault_write_at)
+    return false;
+  errno = ENOSPC;
+  return true;
+}
 
 const struct breach_physics_section *breach_ctx_physics(const breach_ctx *ctx)
 {

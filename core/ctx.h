@@ -32,4 +32,17 @@ const struct breach_physics_section *breach_ctx_physics(const breach_ctx *ctx);
 void breach_ctx_set_physics(breach_ctx *ctx,
                             const struct breach_physics_section *physics);
 
+/* Write fault injection, for tests (as SQLite's test VFS): every place the
+ * kernel writes a file (HDF5 file creation and dataset writes, CSV rows and
+ * flushes, the XDMF index, checkpoint files) asks breach_io_fault first;
+ * after breach_fault_inject(ctx, BREACH_FAULT_WRITE, n) the n-th such
+ * write point of the context fails as if the disk were full (n = 0: none).
+ * Write points are counted in every case, so that a test learns their
+ * number from a clean run (breach_fault_count). */
+enum breach_fault { BREACH_FAULT_WRITE = 1 };
+void breach_fault_inject(breach_ctx *ctx, enum breach_fault kind, long n);
+long breach_fault_count(const breach_ctx *ctx);
+/* Counts a write point; true (errno set to ENOSPC) when it is to fail. */
+bool breach_io_fault(breach_ctx *ctx);
+
 #endif

@@ -11,6 +11,7 @@
 #include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,6 +20,11 @@
 
 #define OUTPUT_H5 "run.h5"
 #define OUTPUT_XMF "run.xmf"
+/* The lock file of the output directory: a run holds a write lock on it
+ * (fcntl, released by the kernel when the process ends, even on a
+ * crash) from its set-up to its end.  The file is left in place: removing
+ * it would let two runs lock two different files. */
+#define OUTPUT_LOCK "run.lock"
 /* Name of the particle field whose values place the particles. */
 #define PARTICLE_POSITION_FIELD "particle_position"
 /* [sampling intervals] a sample time within this fraction of an interval
@@ -45,6 +51,8 @@ struct probe {
   long k_last;             /* interval index of the last sample */
   FILE *csv;
   char *path;
+  char *header;            /* the CSV's first line */
+  long keep;               /* bytes kept of the old file (restart); -1: new */
 };
 
 struct breach_series {
@@ -53,6 +61,8 @@ struct breach_series {
   char *path;
   FILE *csv;
   size_t n_columns;
+  char *header;
+  long keep;               /* as for probes */
 };
 
 struct breach_output {
@@ -72,6 +82,12 @@ struct breach_output {
   size_t n_series;
   bool reopened;           /* continuing after a restart from t_restart */
   double t_restart;        /* [s] */
+  long keep_steps;         /* output times kept by a restart */
+  bool overwrite;
+  bool committed;          /* files written (breach_output_commit) */
+  bool failed;             /* a write failed: closing says no more */
+  int lock_fd;             /* OUTPUT_LOCK, -1 until taken */
+  bool lock_created;       /* the lock file is ours to remove on failure */
   double *buf;             /* staging for padded vectors */
   size_t buf_len;
 };
@@ -82,6 +98,7 @@ struct breach_output {
 static int h5_fail(breach_output *out, const char *doing)
 {
   char what[256];
+  out->failed = true;
   return BREACH_ERROR(out->ctx, BREACH_ERR_IO,
                       "output: cannot write '%s' (%s): %s", out->h5path,
                       doing, breach_h5_what(what, sizeof what));
@@ -153,7 +170,8 @@ static int dir_empty(breach_ctx *ctx, const char *dir, bool *empty)
   *empty = true;
   struct dirent *e;
   while ((e = readdir(d)))
-    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") &&
+        strcmp(e->d_name, OUTPUT_LOCK)) {
       *empty = false;
       break;
     }
@@ -177,12 +195,14 @@ static void column_names(FILE *f, const breach_field *field)
   }
 }
 
-/* Keep the header and the rows whose first value is <= t, so that a run
- * continued from a checkpoint at t appends where the interrupted one was.
- * The header must equal `header` (the scene may have changed).  *last gets
- * the time of the last kept row (-INFINITY when none). */
-static int csv_truncate_after(breach_ctx *ctx, const char *path,
-                              const char *header, double t, double *last)
+/* Where a CSV written before a restart from t is to be cut: the header
+ * and the rows whose first value is <= t are kept, so that the continued
+ * run appends where the interrupted one was.  Only reads: the file is cut
+ * by csv_start once the whole set-up is valid.  The header must equal
+ * `header` (the scene may have changed).  *keep gets the bytes to keep,
+ * *last the time of the last kept row (-INFINITY when none). */
+static int csv_plan(breach_ctx *ctx, const char *path, const char *header,
+                    double t, long *keep_bytes, double *last)
 {
   *last = -INFINITY;
   FILE *f = fopen(path, "rb");
@@ -222,34 +242,40 @@ static int csv_truncate_after(breach_ctx *ctx, const char *path,
     *last = tr;
     keep = (size_t)(next - text) + 1;
   }
-  char tmp[OUTPUT_PATH_MAX + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *o = fopen(tmp, "wb");
-  bool ok = o && fwrite(text, 1, keep, o) == keep;
-  if (o && fclose(o) != 0) ok = false;
   free(text);
-  if (!ok || rename(tmp, path) != 0) {
-    unlink(tmp);
-    return BREACH_ERROR(ctx, BREACH_ERR_IO, "output: cannot rewrite '%s': %s",
-                        path, strerror(errno));
-  }
+  *keep_bytes = (long)keep;
   return BREACH_OK;
 }
 
-/* Open a CSV with its header: a new file, or after a restart the old one
- * cut back to the restart time and appended to. */
-static int csv_open(breach_output *out, const char *path, const char *header,
-                    FILE **csv, double *last)
+/* Check a CSV the run will write: after a restart an existing one is
+ * planned to be cut back (csv_plan); otherwise it will be new. */
+static int csv_check(breach_output *out, const char *path, const char *header,
+                     long *keep, double *last)
+{
+  *keep = -1;
+  *last = -INFINITY;
+  if (out->reopened && access(path, F_OK) == 0)
+    return csv_plan(out->ctx, path, header, out->t_restart, keep, last);
+  return BREACH_OK;
+}
+
+/* Open a checked CSV for writing: a new file with its header, or the old
+ * one cut back to `keep` bytes and appended to. */
+static int csv_start(breach_output *out, const char *path, const char *header,
+                     long keep, FILE **csv)
 {
   breach_ctx *ctx = out->ctx;
-  *last = -INFINITY;
-  if (out->reopened && access(path, F_OK) == 0) {
-    BREACH_CALL(csv_truncate_after(ctx, path, header, out->t_restart, last));
-    *csv = fopen(path, "ab");
-  } else {
+  *csv = NULL;
+  if (keep >= 0) {
+    if (truncate(path, (off_t)keep) == 0) *csv = fopen(path, "ab");
+  } else if (!breach_io_fault(ctx)) {
     *csv = fopen(path, "wb");
-    if (*csv) fprintf(*csv, "%s\n", header);
+    if (*csv && fprintf(*csv, "%s\n", header) < 0) {
+      fclose(*csv);
+      *csv = NULL;
+    }
   }
+  if (!*csv) out->failed = true;
   BREACH_CHECK(*csv, ctx, BREACH_ERR_IO, "output: cannot open '%s': %s", path,
                strerror(errno));
   return BREACH_OK;
@@ -432,6 +458,10 @@ static int parse_probe(breach_output *out, struct probe *p,
   p->name = breach_strdup(ctx, breach_snode_text(name));
   if (!p->name) return BREACH_ERR_NOMEM;
   p->k_last = -1;
+  /* read by the program's on_open hook after the scene's unused keys are
+   * checked (breach_plot_copy_references) */
+  breach_snode_get(node, "reference");
+  breach_snode_get(node, "reference_label");
 
   const breach_snode *every = breach_snode_get(node, "every");
   if (every) {
@@ -536,7 +566,9 @@ static int parse_section(breach_output *out, const breach_snode *section)
   return BREACH_OK;
 }
 
-static int open_probe_files(breach_output *out)
+/* File names and headers of the probes, and after a restart where their
+ * old files are to be cut. */
+static int check_probe_files(breach_output *out)
 {
   const int dim = out->mesh->dim;
   for (size_t i = 0; i < out->n_probes; i++) {
@@ -545,19 +577,29 @@ static int open_probe_files(breach_output *out)
     snprintf(file, sizeof file, "probe-%s.csv", p->name);
     p->path = join(out->ctx, out->dir, file);
     if (!p->path) return BREACH_ERR_NOMEM;
-    char *header = NULL;
     size_t hlen = 0;
-    FILE *h = open_memstream(&header, &hlen);
+    FILE *h = open_memstream(&p->header, &hlen);
     BREACH_CHECK(h, out->ctx, BREACH_ERR_NOMEM, "out of memory");
     fprintf(h, dim == 2 ? "t,point,x,y" : "t,point,x,y,z");
     for (size_t k = 0; k < p->n_fields; k++) column_names(h, p->fields[k]);
     fclose(h);
     double last = -INFINITY;
-    int rc = csv_open(out, p->path, header, &p->csv, &last);
-    free(header);
-    BREACH_CALL(rc);
+    BREACH_CALL(csv_check(out, p->path, p->header, &p->keep, &last));
     if (p->every > 0 && isfinite(last))
       p->k_last = (long)floor(last / p->every + PROBE_TIME_TOL);
+  }
+  return BREACH_OK;
+}
+
+static int open_csv_files(breach_output *out)
+{
+  for (size_t i = 0; i < out->n_probes; i++) {
+    struct probe *p = &out->probes[i];
+    BREACH_CALL(csv_start(out, p->path, p->header, p->keep, &p->csv));
+  }
+  for (size_t i = 0; i < out->n_series; i++) {
+    breach_series *sr = out->series[i];
+    BREACH_CALL(csv_start(out, sr->path, sr->header, sr->keep, &sr->csv));
   }
   return BREACH_OK;
 }
@@ -575,8 +617,9 @@ static int write_dataset(breach_output *out, hid_t loc, const char *name,
                         : H5I_INVALID_HID;
   hsize_t total = 1;
   for (int i = 0; i < rank; i++) total *= dims[i];
-  bool ok = ds >= 0 && (total == 0 || H5Dwrite(ds, type, H5S_ALL, H5S_ALL,
-                                               H5P_DEFAULT, data) >= 0);
+  bool ok = ds >= 0 && (total == 0 || breach_h5_dwrite(out->ctx, ds, type,
+                                                       H5S_ALL, H5S_ALL,
+                                                       data) >= 0);
   if (ds >= 0) H5Dclose(ds);
   if (space >= 0) H5Sclose(space);
   if (!ok) {
@@ -826,9 +869,12 @@ static int write_xmf(breach_output *out)
   char path[OUTPUT_PATH_MAX], tmp[OUTPUT_PATH_MAX + 8];
   snprintf(path, sizeof path, "%s/" OUTPUT_XMF, out->dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *x = fopen(tmp, "wb");
-  BREACH_CHECK(x, ctx, BREACH_ERR_IO, "output: cannot write '%s': %s", tmp,
-               strerror(errno));
+  FILE *x = breach_io_fault(ctx) ? NULL : fopen(tmp, "wb");
+  if (!x) {
+    out->failed = true;
+    return BREACH_ERROR(ctx, BREACH_ERR_IO, "output: cannot write '%s': %s",
+                        tmp, strerror(errno));
+  }
   fprintf(x, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n");
   bool ok = true;
   if (out->n_steps == 0) {
@@ -862,6 +908,7 @@ static int write_xmf(breach_output *out)
   }
   if (!written || rename(tmp, path) != 0) {
     int e = errno;
+    out->failed = true;
     unlink(tmp);
     return BREACH_ERROR(ctx, BREACH_ERR_IO, "output: cannot write '%s': %s",
                         path, strerror(e));
@@ -889,6 +936,7 @@ static int output_new(breach_ctx *ctx, const char *dir,
   *out = o;
   o->ctx = ctx;
   o->file = H5I_INVALID_HID;
+  o->lock_fd = -1;
   o->mesh = mesh;
   o->fields = fields;
   o->dir = breach_strdup(ctx, dir);
@@ -898,20 +946,71 @@ static int output_new(breach_ctx *ctx, const char *dir,
   return parse_section(o, section);
 }
 
-static int create_impl(breach_output *o, bool overwrite)
+/* Take the directory's lock; a run holding it is named by its pid. */
+static int take_lock(breach_output *o)
+{
+  breach_ctx *ctx = o->ctx;
+  char path[OUTPUT_PATH_MAX];
+  snprintf(path, sizeof path, "%s/" OUTPUT_LOCK, o->dir);
+  o->lock_created = access(path, F_OK) != 0;
+  int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    o->lock_created = false;
+    return BREACH_ERROR(ctx, BREACH_ERR_IO, "output directory '%s': cannot "
+                        "create its lock file %s: %s", o->dir, path,
+                        strerror(errno));
+  }
+  struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
+  if (fcntl(fd, F_SETLK, &fl) == 0) {
+    o->lock_fd = fd;
+    return BREACH_OK;
+  }
+  int e = errno;
+  struct flock who = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
+  long pid = fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK
+                 ? (long)who.l_pid : 0;
+  close(fd);
+  o->lock_created = false;
+  if (e == EACCES || e == EAGAIN)
+    return BREACH_ERROR(ctx, BREACH_ERR_IO, "output directory '%s' is in "
+                        "use by another run (pid %ld holds %s)", o->dir, pid,
+                        path);
+  return BREACH_ERROR(ctx, BREACH_ERR_IO, "output directory '%s': cannot "
+                      "lock %s: %s", o->dir, path, strerror(e));
+}
+
+/* A new run's directory: locked when it exists, and empty unless
+ * overwrite.  Nothing is written yet. */
+static int check_new(breach_output *o)
+{
+  breach_ctx *ctx = o->ctx;
+  struct stat st;
+  if (stat(o->dir, &st) != 0) {
+    BREACH_CHECK(errno == ENOENT, ctx, BREACH_ERR_IO, "output directory "
+                 "'%s': %s", o->dir, strerror(errno));
+    return check_probe_files(o); /* created by the commit */
+  }
+  BREACH_CHECK(S_ISDIR(st.st_mode), ctx, BREACH_ERR_IO,
+               "output directory '%s' exists and is not a directory", o->dir);
+  BREACH_CALL(take_lock(o));
+  bool empty = true;
+  BREACH_CALL(dir_empty(ctx, o->dir, &empty));
+  BREACH_CHECK(empty || o->overwrite, ctx, BREACH_ERR_IO,
+               "output directory '%s' is not empty (use --overwrite or "
+               "another output.dir)", o->dir);
+  return check_probe_files(o);
+}
+
+static int commit_new(breach_output *o)
 {
   breach_ctx *ctx = o->ctx;
   BREACH_CALL(make_dirs(ctx, o->dir));
-  bool empty = true;
-  BREACH_CALL(dir_empty(ctx, o->dir, &empty));
-  BREACH_CHECK(empty || overwrite, ctx, BREACH_ERR_IO,
-               "output directory '%s' is not empty (use --overwrite or "
-               "another output.dir)", o->dir);
-  o->file = H5Fcreate(o->h5path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (o->lock_fd < 0) BREACH_CALL(take_lock(o));
+  o->file = breach_h5_fcreate(ctx, o->h5path);
   if (o->file < 0) return h5_fail(o, "create");
   BREACH_CALL(write_mesh(o));
-  if (H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0) return h5_fail(o, "flush");
-  BREACH_CALL(open_probe_files(o));
+  if (breach_h5_fflush(ctx, o->file) < 0) return h5_fail(o, "flush");
+  BREACH_CALL(open_csv_files(o));
   return write_xmf(o);
 }
 
@@ -920,47 +1019,54 @@ int breach_output_create(breach_ctx *ctx, const char *dir,
                          const breach_snode *section, bool overwrite,
                          breach_output **out)
 {
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  breach_h5_init();
   int rc = output_new(ctx, dir, mesh, fields, section, out);
-  if (!rc) rc = create_impl(*out, overwrite);
-  breach_h5_quiet_end(&q);
+  if (!rc) {
+    (*out)->overwrite = overwrite;
+    rc = check_new(*out);
+  }
   if (rc) breach_output_destroy(out);
   return rc;
 }
 
-static int reopen_impl(breach_output *o, double t)
+/* The directory of the run to continue: locked, its run.h5 of this mesh;
+ * which output times are kept.  Opens run.h5 for reading only. */
+static int check_reopen(breach_output *o, double t)
 {
   breach_ctx *ctx = o->ctx;
+  struct stat st;
+  BREACH_CHECK(stat(o->dir, &st) == 0 && S_ISDIR(st.st_mode), ctx,
+               BREACH_ERR_IO, "output directory '%s' of the run to continue "
+               "does not exist (a restart writes into the directory of the "
+               "interrupted run)", o->dir);
+  BREACH_CALL(take_lock(o));
   BREACH_CHECK(access(o->h5path, F_OK) == 0, ctx, BREACH_ERR_IO,
                "output directory '%s' has no " OUTPUT_H5 " to continue (a "
                "restart writes into the directory of the interrupted run)",
                o->dir);
-  o->file = H5Fopen(o->h5path, H5F_ACC_RDWR, H5P_DEFAULT);
-  if (o->file < 0) {
+  BREACH_CHECK(H5Fis_hdf5(o->h5path) > 0, ctx,
+               BREACH_ERR_INPUT, "%s: truncated or not an HDF5 file",
+               o->h5path);
+  hid_t file = H5Fopen(o->h5path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) {
     char what[256];
-    return BREACH_ERROR(ctx, BREACH_ERR_IO, "output: cannot reopen '%s': %s",
+    return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: cannot be read (%s)",
                         o->h5path, breach_h5_what(what, sizeof what));
   }
-  hid_t ds = H5Dopen2(o->file, "mesh/topology", H5P_DEFAULT);
+  hid_t ds = H5Dopen2(file, "mesh/topology", H5P_DEFAULT);
   hid_t space = ds >= 0 ? H5Dget_space(ds) : H5I_INVALID_HID;
   hsize_t dims[2] = {0, 0};
   bool ok = space >= 0 && H5Sget_simple_extent_ndims(space) == 2 &&
             H5Sget_simple_extent_dims(space, dims, NULL) == 2;
   if (space >= 0) H5Sclose(space);
   if (ds >= 0) H5Dclose(ds);
-  BREACH_CHECK(ok && dims[0] == (hsize_t)o->mesh->n_elems &&
-               dims[1] == (hsize_t)o->mesh->dim + 1, ctx, BREACH_ERR_INPUT,
-               "output: '%s' holds another mesh (%llu elements) than this "
-               "run's (%ld)", o->h5path, (unsigned long long)dims[0],
-               (long)o->mesh->n_elems);
   /* keep the output times up to t; later ones are written again */
   long k = 0, keep = 0;
-  for (;; k++) {
+  for (; ok; k++) {
     char name[32];
     snprintf(name, sizeof name, "step_%06ld", k);
-    if (H5Lexists(o->file, name, H5P_DEFAULT) <= 0) break;
-    hid_t g = H5Gopen2(o->file, name, H5P_DEFAULT);
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0) break;
+    hid_t g = H5Gopen2(file, name, H5P_DEFAULT);
     double tk = INFINITY;
     if (g >= 0) {
       breach_h5_attr_get_double(g, "time", &tk);
@@ -968,15 +1074,36 @@ static int reopen_impl(breach_output *o, double t)
     }
     if (tk <= t && keep == k) keep = k + 1;
   }
-  for (long j = keep; j < k; j++) {
+  H5Fclose(file);
+  H5Eclear2(H5E_DEFAULT);
+  BREACH_CHECK(ok && dims[0] == (hsize_t)o->mesh->n_elems &&
+               dims[1] == (hsize_t)o->mesh->dim + 1, ctx, BREACH_ERR_INPUT,
+               "output: '%s' holds another mesh (%llu elements) than this "
+               "run's (%ld)", o->h5path, (unsigned long long)dims[0],
+               (long)o->mesh->n_elems);
+  o->keep_steps = keep;
+  return check_probe_files(o);
+}
+
+static int commit_reopen(breach_output *o)
+{
+  o->file = H5Fopen(o->h5path, H5F_ACC_RDWR, H5P_DEFAULT);
+  if (o->file < 0) {
+    char what[256];
+    return BREACH_ERROR(o->ctx, BREACH_ERR_IO, "output: cannot reopen '%s': "
+                        "%s", o->h5path, breach_h5_what(what, sizeof what));
+  }
+  for (long j = o->keep_steps;; j++) {
     char name[32];
     snprintf(name, sizeof name, "step_%06ld", j);
+    if (H5Lexists(o->file, name, H5P_DEFAULT) <= 0) break;
     if (H5Ldelete(o->file, name, H5P_DEFAULT) < 0)
       return h5_fail(o, "dropping output times after the restart");
   }
-  o->n_steps = keep;
-  if (H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0) return h5_fail(o, "flush");
-  BREACH_CALL(open_probe_files(o));
+  H5Eclear2(H5E_DEFAULT);
+  o->n_steps = o->keep_steps;
+  if (breach_h5_fflush(o->ctx, o->file) < 0) return h5_fail(o, "flush");
+  BREACH_CALL(open_csv_files(o));
   return write_xmf(o);
 }
 
@@ -985,17 +1112,23 @@ int breach_output_reopen(breach_ctx *ctx, const char *dir,
                          const breach_snode *section, double t,
                          breach_output **out)
 {
-  struct breach_h5_quiet q;
-  breach_h5_quiet_begin(&q);
+  breach_h5_init();
   int rc = output_new(ctx, dir, mesh, fields, section, out);
   if (!rc) {
     (*out)->reopened = true;
     (*out)->t_restart = t;
-    rc = reopen_impl(*out, t);
+    rc = check_reopen(*out, t);
   }
-  breach_h5_quiet_end(&q);
   if (rc) breach_output_destroy(out);
   return rc;
+}
+
+int breach_output_commit(breach_output *out)
+{
+  BREACH_CHECK(!out->committed, out->ctx, BREACH_ERR_INTERNAL,
+               "output '%s' is committed twice", out->dir);
+  out->committed = true;
+  return out->reopened ? commit_reopen(out) : commit_new(out);
 }
 
 void breach_output_destroy(breach_output **pout)
@@ -1005,9 +1138,12 @@ void breach_output_destroy(breach_output **pout)
   *pout = NULL;
   for (size_t i = 0; i < o->n_probes; i++) {
     struct probe *p = &o->probes[i];
-    if (p->csv) fclose(p->csv);
+    if (p->csv && fclose(p->csv) != 0 && !o->failed)
+      breach_log(o->ctx, BREACH_LOG_WARN, "output", "cannot finish '%s': %s",
+                 p->path, strerror(errno));
     free(p->name);
     free(p->path);
+    free(p->header);
     free(p->x);
     free(p->elem);
     free(p->bary);
@@ -1016,21 +1152,29 @@ void breach_output_destroy(breach_output **pout)
   free(o->probes);
   for (size_t i = 0; i < o->n_series; i++) {
     breach_series *s = o->series[i];
-    if (s->csv && fclose(s->csv) != 0)
+    if (s->csv && fclose(s->csv) != 0 && !o->failed)
       breach_log(o->ctx, BREACH_LOG_WARN, "output", "cannot finish '%s': %s",
                  s->path, strerror(errno));
     free(s->name);
     free(s->path);
+    free(s->header);
     free(s);
   }
   free(o->series);
   if (o->file >= 0) {
-    struct breach_h5_quiet q;
-    breach_h5_quiet_begin(&q);
-    if (H5Fclose(o->file) < 0)
+    /* the id is released even when the last flush fails */
+    if (H5Fclose(o->file) < 0 && !o->failed)
       breach_log(o->ctx, BREACH_LOG_WARN, "output", "cannot close '%s'",
                  o->h5path);
-    breach_h5_quiet_end(&q);
+    H5Eclear2(H5E_DEFAULT);
+  }
+  if (o->lock_fd >= 0) {
+    if (o->lock_created && !o->committed) {
+      char path[OUTPUT_PATH_MAX];
+      snprintf(path, sizeof path, "%s/" OUTPUT_LOCK, o->dir);
+      unlink(path);
+    }
+    close(o->lock_fd);
   }
   free(o->write);
   free(o->buf);
@@ -1060,9 +1204,14 @@ static int write_impl(breach_output *out, double t)
   }
   if (!rc) rc = write_particles(out, g);
   H5Gclose(g);
-  BREACH_CALL(rc);
+  if (rc) {
+    /* the file holds complete output times only */
+    H5Ldelete(out->file, name, H5P_DEFAULT);
+    H5Eclear2(H5E_DEFAULT);
+    return rc;
+  }
   out->n_steps++;
-  if (H5Fflush(out->file, H5F_SCOPE_GLOBAL) < 0) return h5_fail(out, "flush");
+  if (breach_h5_fflush(out->ctx, out->file) < 0) return h5_fail(out, "flush");
   return write_xmf(out);
 }
 
@@ -1070,6 +1219,8 @@ static int flush_csv(breach_output *out);
 
 int breach_output_write(breach_output *out, double t)
 {
+  BREACH_CHECK(out->committed, out->ctx, BREACH_ERR_INTERNAL,
+               "output '%s': written before its files exist", out->dir);
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
   int rc = write_impl(out, t);
@@ -1106,16 +1257,19 @@ static int sample(breach_output *out, struct probe *p, double t)
         fprintf(p->csv, ",%.17g", v);
       }
     }
-    if (fputc('\n', p->csv) == EOF)
+    if (breach_io_fault(out->ctx) || fputc('\n', p->csv) == EOF) {
+      out->failed = true;
       return BREACH_ERROR(out->ctx, BREACH_ERR_IO,
                           "output: cannot write '%s': %s", p->path,
                           strerror(errno));
+    }
   }
   return BREACH_OK;
 }
 
 int breach_output_probe(breach_output *out, double t)
 {
+  if (!out->committed) return BREACH_OK;
   for (size_t i = 0; i < out->n_probes; i++) {
     struct probe *p = &out->probes[i];
     if (p->every > 0) {
@@ -1130,22 +1284,28 @@ int breach_output_probe(breach_output *out, double t)
 
 static int flush_csv(breach_output *out)
 {
-  for (size_t i = 0; i < out->n_probes; i++)
-    BREACH_CHECK(fflush(out->probes[i].csv) == 0, out->ctx, BREACH_ERR_IO,
-                 "output: cannot write '%s': %s", out->probes[i].path,
-                 strerror(errno));
-  for (size_t i = 0; i < out->n_series; i++)
-    BREACH_CHECK(fflush(out->series[i]->csv) == 0, out->ctx, BREACH_ERR_IO,
-                 "output: cannot write '%s': %s", out->series[i]->path,
-                 strerror(errno));
+  for (size_t i = 0; i < out->n_probes + out->n_series; i++) {
+    FILE *f = i < out->n_probes ? out->probes[i].csv
+                                : out->series[i - out->n_probes]->csv;
+    const char *path = i < out->n_probes ? out->probes[i].path
+                                         : out->series[i - out->n_probes]->path;
+    if (!f) continue;
+    if (breach_io_fault(out->ctx) || fflush(f) != 0) {
+      out->failed = true;
+      return BREACH_ERROR(out->ctx, BREACH_ERR_IO,
+                          "output: cannot write '%s': %s", path,
+                          strerror(errno));
+    }
+  }
   return BREACH_OK;
 }
 
 int breach_output_flush(breach_output *out)
 {
+  if (!out || out->file < 0) return BREACH_OK;
   struct breach_h5_quiet q;
   breach_h5_quiet_begin(&q);
-  int rc = H5Fflush(out->file, H5F_SCOPE_GLOBAL) < 0 ? h5_fail(out, "flush")
+  int rc = breach_h5_fflush(out->ctx, out->file) < 0 ? h5_fail(out, "flush")
                                                      : BREACH_OK;
   breach_h5_quiet_end(&q);
   BREACH_CALL(rc);
@@ -1184,19 +1344,28 @@ int breach_series_open(breach_output *out, const char *name,
   if (!s->name || !s->path) return BREACH_ERR_NOMEM;
   s->n_columns = 1;
   for (const char *c = columns; *c; c++) s->n_columns += *c == ',';
+  s->header = breach_strdup(ctx, columns);
+  if (!s->header) return BREACH_ERR_NOMEM;
   double last;
-  BREACH_CALL(csv_open(out, s->path, columns, &s->csv, &last));
+  BREACH_CALL(csv_check(out, s->path, columns, &s->keep, &last));
+  /* opened with the others once the set-up is valid */
+  if (out->committed) BREACH_CALL(csv_start(out, s->path, columns, s->keep, &s->csv));
   *ps = s;
   return BREACH_OK;
 }
 
 int breach_series_row(breach_series *s, const double *values)
 {
+  BREACH_CHECK(s->csv, s->out->ctx, BREACH_ERR_INTERNAL, "output: series "
+               "'%s' written before its file exists (rows start with the "
+               "first step)", s->name);
   for (size_t i = 0; i < s->n_columns; i++)
     fprintf(s->csv, i ? ",%.17g" : "%.17g", values[i]);
-  if (fputc('\n', s->csv) == EOF)
+  if (breach_io_fault(s->out->ctx) || fputc('\n', s->csv) == EOF) {
+    s->out->failed = true;
     return BREACH_ERROR(s->out->ctx, BREACH_ERR_IO,
                         "output: cannot write '%s': %s", s->path,
                         strerror(errno));
+  }
   return BREACH_OK;
 }

@@ -4,19 +4,28 @@
 
 #include <breach/plugin.h>
 
-/* Create the output directory (it must not exist, or be empty, unless
- * overwrite) and the HDF5 file with the mesh.  `section` is the scene's
- * `output` map (fields to write, probes) or NULL. */
+/* Output is set up in two stages, so that a run that fails its set-up
+ * leaves the directory as it was: create and reopen check everything and
+ * take the directory's lock (run.lock; a directory another run writes is
+ * refused, naming its pid) but write nothing; breach_output_commit then
+ * writes the files.  Series opened before the commit are written from it
+ * on.
+ *
+ * Create: the directory must not exist, or be empty, unless overwrite; the
+ * commit creates it and the HDF5 file with the mesh.  `section` is the
+ * scene's `output` map (fields to write, probes) or NULL. */
 int breach_output_create(breach_ctx *ctx, const char *dir,
                          const struct breach_mesh *mesh, breach_fields *fields,
                          const breach_snode *section, bool overwrite,
                          breach_output **out);
-/* Reopen an existing output directory to append after a restart from time t
- * (drops output times after t). */
+/* Reopen an existing output directory to append after a restart from time t:
+ * checks its run.h5 and CSV files; the commit drops output times and CSV
+ * rows after t. */
 int breach_output_reopen(breach_ctx *ctx, const char *dir,
                          const struct breach_mesh *mesh, breach_fields *fields,
                          const breach_snode *section, double t,
                          breach_output **out);
+int breach_output_commit(breach_output *out);
 /* Write the requested fields (and particles) at time t; updates the XDMF
  * index so that what was written stays readable. */
 int breach_output_write(breach_output *out, double t);
@@ -57,17 +66,22 @@ int breach_checkpoint_close(breach_checkpoint **cp);
 /* ------------------------------------------------------------------------ */
 /* HDF5 plumbing shared by output.c and checkpoint.c. */
 
-/* HDF5 prints its error stack on every failure unless told not to.  That
- * setting is library state, so each kernel call that uses HDF5 turns the
- * printing off on entry and restores it on exit. */
+/* HDF5 prints its error stack on every failure unless told not to:
+ * breach_h5_init turns that off once for the process (HDF5's setting is
+ * library state); the kernel reports HDF5 errors through breach_h5_what.
+ * quiet_begin calls it; quiet_end does nothing (kept for the call sites). */
+void breach_h5_init(void);
 struct breach_h5_quiet {
   void (*func)(void);
   void *data;
 };
 void breach_h5_quiet_begin(struct breach_h5_quiet *q);
 void breach_h5_quiet_end(const struct breach_h5_quiet *q);
-/* The most specific message on HDF5's error stack, e.g. "file signature not
- * found", written into buf (also returned). */
+/* HDF5's error stack as one line: the innermost entry's minor message (or
+ * the system's message it quotes, "No space left on device") with its
+ * major and minor class, e.g. "file signature not found (file
+ * accessibility: ...)", written into buf (also returned); clears the
+ * stack.  The caller names the file. */
 const char *breach_h5_what(char *buf, size_t size);
 
 #ifdef H5_VERS_MAJOR /* for files that include hdf5.h first */
@@ -79,6 +93,12 @@ int breach_h5_attr_get_double(hid_t loc, const char *name, double *v);
 int breach_h5_attr_get_long(hid_t loc, const char *name, long *v);
 /* Whether every component of the path "a/b/c" under loc exists. */
 bool breach_h5_exists(hid_t loc, const char *path);
+/* H5Fcreate (truncating), H5Dwrite and H5Fflush behind the write fault
+ * injection of ctx.h: an injected fault fails like a full disk. */
+hid_t breach_h5_fcreate(breach_ctx *ctx, const char *path);
+herr_t breach_h5_dwrite(breach_ctx *ctx, hid_t ds, hid_t type, hid_t mem,
+                        hid_t file, const void *data);
+herr_t breach_h5_fflush(breach_ctx *ctx, hid_t file);
 #endif
 
 #endif

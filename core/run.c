@@ -666,6 +666,11 @@ static int open_run(breach_run *run, const char *scene_path,
                  "scratch directory: %s", strerror(errno));
     dir = scratch;
   }
+  /* Everything is checked before a file is written: the output directory
+   * (locked, and for a restart its files against the scene), the modules'
+   * start, the checkpoint read back in full; only then are the files
+   * created, or cut back to the restart time, and the program's own added
+   * (the command's: scene and probe references). */
   int rc;
   if (o->restart && !o->check_only) {
     double t_restart = 0;
@@ -675,23 +680,23 @@ static int open_run(breach_run *run, const char *scene_path,
                                 t_restart, &run->out);
   } else {
     rc = breach_output_create(ctx, dir, run->mesh, run->fields, output,
-                              o->overwrite, &run->out);
+                              o->overwrite || o->check_only, &run->out);
   }
-  /* the program's own files (the command's: scene and probe references) */
-  if (!rc && o->version >= 2 && o->on_open) rc = o->on_open(o->hook_user, run, dir);
   if (!rc) rc = init_modules(run);
   if (!rc) rc = breach_run_prepare(run);
   if (!rc) rc = breach_scene_check_unused(ctx, run->scene);
+  if (!rc) run->clock.t = run->t_start;
+  if (!rc && o->restart && !o->check_only)
+    rc = breach_run_restore(run, o->restart);
+  if (!rc) rc = breach_output_commit(run->out);
+  if (!rc && o->version >= 2 && o->on_open) rc = o->on_open(o->hook_user, run, dir);
   if (o->check_only) {
     breach_output_destroy(&run->out);
     if (nftw(scratch, remove_entry, NFTW_FDS, FTW_DEPTH | FTW_PHYS) != 0)
       breach_log(ctx, BREACH_LOG_WARN, "run", "cannot remove %s", scratch);
     return rc;
   }
-  BREACH_CALL(rc);
-  run->clock.t = run->t_start;
-  if (o->restart) BREACH_CALL(breach_run_restore(run, o->restart));
-  return BREACH_OK;
+  return rc;
 }
 
 int breach_run_open(breach_ctx *ctx, const char *scene_path,

@@ -171,9 +171,11 @@ struct breach_run_options {
    * status from a hook is the call's status (record the error in the
    * context). */
   void *hook_user;           /* passed to the hooks */
-  /* Called by breach_run_open once the output directory exists, before the
-   * modules' init; in check mode `dir` is a scratch directory removed
-   * afterwards, so that the hook can check what it would write. */
+  /* Called by breach_run_open once the scene, the modules and (for a
+   * restart) the checkpoint are checked and the output directory holds its
+   * files, before the first step; in check mode `dir` is a scratch
+   * directory removed afterwards, so that the hook can check what it would
+   * write. */
   int (*on_open)(void *user, breach_run *run, const char *dir);
   /* Called by breach_run_execute after the last step's output, not for an
    * interrupted or failed run; wall_s [s] is the time loop's wall time. */

@@ -147,6 +147,9 @@ static void test_write(breach_ctx *ctx, struct world *w, const char *dir)
   breach_output *out = NULL;
   T_OK(ctx, breach_output_create(ctx, dir, w->mesh, w->fields, section(s),
                                  false, &out));
+  /* nothing is written before the commit */
+  T_CHECK(access(dir, F_OK) != 0);
+  if (out) T_OK(ctx, breach_output_commit(out));
   if (!out) {
     breach_scene_destroy(&s);
     return;
@@ -290,6 +293,7 @@ static void test_reopen(breach_ctx *ctx, struct world *w, const char *dir)
   breach_output *out = NULL;
   T_OK(ctx, breach_output_reopen(ctx, dir, w->mesh, w->fields, section(s), 0.5,
                                  &out));
+  if (out) T_OK(ctx, breach_output_commit(out));
   if (!out) {
     breach_scene_destroy(&s);
     return;
@@ -338,7 +342,7 @@ static void test_reopen(breach_ctx *ctx, struct world *w, const char *dir)
   snprintf(missing, sizeof missing, "%s/none", dir);
   T_ERR(ctx, breach_output_reopen(ctx, missing, w->mesh, w->fields, NULL, 0.5,
                                   &out),
-        BREACH_ERR_IO, "has no run.h5 to continue");
+        BREACH_ERR_IO, "of the run to continue does not exist");
   T_CHECK(out == NULL);
   breach_scene_destroy(&s);
 }
@@ -414,6 +418,7 @@ static void test_errors(breach_ctx *ctx, struct world *w, const char *base)
   snprintf(dir, sizeof dir, "%s/full", base);
   T_OK(ctx, breach_output_create(ctx, dir, w->mesh, w->fields, NULL, false,
                                  &out));
+  if (out) T_OK(ctx, breach_output_commit(out));
   breach_output_destroy(&out);
   T_ERR(ctx, breach_output_create(ctx, dir, w->mesh, w->fields, NULL, false,
                                   &out),
@@ -432,9 +437,11 @@ static void test_errors(breach_ctx *ctx, struct world *w, const char *base)
   char h5dir[4300];
   snprintf(h5dir, sizeof h5dir, "%s/run.h5", dir);
   T_CHECK(mkdir(dir, 0777) == 0 && mkdir(h5dir, 0777) == 0);
-  T_ERR(ctx, breach_output_create(ctx, dir, w->mesh, w->fields, NULL, true,
-                                  &out),
-        BREACH_ERR_IO, "output: cannot write");
+  T_OK(ctx, breach_output_create(ctx, dir, w->mesh, w->fields, NULL, true,
+                                 &out));
+  if (out) T_ERR(ctx, breach_output_commit(out), BREACH_ERR_IO,
+                 "output: cannot write");
+  breach_output_destroy(&out);
 }
 
 int main(void)

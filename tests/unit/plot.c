@@ -63,6 +63,7 @@ static void write_run(breach_ctx *ctx, const char *dir)
   p[0] = 0.2, p[1] = 0.8, p[2] = 0.8, p[3] = 0.2;
   breach_output *out = NULL;
   T_OK(ctx, breach_output_create(ctx, dir, mesh, fields, NULL, false, &out));
+  T_OK(ctx, breach_output_commit(out));
   for (int k = 0; k < 2; k++) {
     for (int i = 0; i < 5; i++) {
       f[i] = f_at(x[2 * i], x[2 * i + 1], k);
@@ -500,6 +501,7 @@ static void test_bad_runs(breach_ctx *ctx, const char *tmp)
   breach_output *out = NULL;
   snprintf(dir, sizeof dir, "%s/tet", tmp);
   T_OK(ctx, breach_output_create(ctx, dir, mesh, fields, NULL, false, &out));
+  T_OK(ctx, breach_output_commit(out));
   T_OK(ctx, breach_output_write(out, 0.0));
   breach_output_destroy(&out);
   T_ERR(ctx, breach_results_open(ctx, dir, &r), BREACH_ERR_INPUT, "3D mesh");
