@@ -74,6 +74,11 @@ void breach_h5_init(void)
 {
   static bool done;
   if (done) return;
+  /* HDF5's atexit handler closes again a file whose close failed (a full
+   * disk) and crashes in HDF5 1.10; the kernel closes every file it opens,
+   * so the handler is not needed (this works only before HDF5's first
+   * call, and fails harmlessly after) */
+  H5dont_atexit();
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   done = true;
 }
