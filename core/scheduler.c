@@ -80,6 +80,11 @@
 #define CLOCK_KEY "scheduler/clock"
 #define MODULES_KEY "scheduler/modules"
 #define SCENE_HASH_KEY "scheduler/scene_hash"
+/* The modules' and transfers' names, one a line, in scene order: a restart
+ * of a scene whose instances were renamed or reordered is refused. */
+#define NAMES_KEY "scheduler/names"
+/* Longest names list checked (64 instances of 60 characters fit). */
+#define NAMES_MAX 4096
 /* Context scratch buffer for the modules' clocks in checkpoints. */
 #define SCHEDULER_SCRATCH_CLOCKS "kernel/scheduler-clocks"
 
@@ -766,6 +771,53 @@ int breach_run_execute(breach_run *run)
 #define MARK_KEY "scheduler/cycle_snapshot/"
 #define MARK_BYTES_KEY "scheduler/cycle_snapshot_bytes/"
 
+/* "module a\nmodule b\ntransfer c\n" into buf; its length. */
+static size_t instance_names(const breach_run *run, char *buf, size_t size)
+{
+  size_t len = 0;
+  buf[0] = '\0';
+  for (size_t i = 0; i < run->n_modules + run->n_transfers; i++) {
+    bool mod = i < run->n_modules;
+    const char *name = mod ? run->modules[i].name
+                           : run->transfers[i - run->n_modules].name;
+    int w = snprintf(buf + len, size - len, "%s %s\n",
+                     mod ? "module" : "transfer", name);
+    if (w < 0 || len + (size_t)w >= size) break;
+    len += (size_t)w;
+  }
+  return len;
+}
+
+/* The checkpoint's instances against the scene's (checkpoints without the
+ * list, written before it existed, pass). */
+static int check_names(breach_run *run, breach_checkpoint *cp,
+                       const char *path)
+{
+  char have[NAMES_MAX + 1], want[NAMES_MAX];
+  size_t bytes = NAMES_MAX;
+  if (breach_checkpoint_get(cp, NAMES_KEY, have, &bytes) != 0) {
+    breach_error_clear(run->ctx);
+    return BREACH_OK;
+  }
+  have[bytes] = '\0';
+  size_t len = instance_names(run, want, sizeof want);
+  if (len == bytes && memcmp(have, want, len) == 0) return BREACH_OK;
+  /* name the first instance that differs */
+  const char *a = have, *b = want;
+  while (*a && *b) {
+    size_t la = strcspn(a, "\n"), lb = strcspn(b, "\n");
+    if (la != lb || memcmp(a, b, la) != 0) break;
+    a += la + (a[la] != 0);
+    b += lb + (b[lb] != 0);
+  }
+  int la = (int)strcspn(a, "\n"), lb = (int)strcspn(b, "\n");
+  return BREACH_ERROR(run->ctx, BREACH_ERR_INPUT, "checkpoint '%s' does not "
+                      "match the scene %s: it holds %.*s where the scene has "
+                      "%.*s (renamed, added or removed since?)", path,
+                      run->scene_path, la ? la : 7, la ? a : "nothing",
+                      lb ? lb : 7, lb ? b : "nothing");
+}
+
 int breach_run_checkpoint(breach_run *run, const char *path)
 {
   breach_ctx *ctx = run->ctx;
@@ -776,6 +828,11 @@ int breach_run_checkpoint(breach_run *run, const char *path)
   int rc = save_state(run, cp, true);
   if (!rc) rc = breach_checkpoint_put(cp, SCENE_HASH_KEY, &run->scene_hash,
                                       sizeof run->scene_hash);
+  char names[NAMES_MAX];
+  if (!rc) {
+    size_t len = instance_names(run, names, sizeof names);
+    rc = breach_checkpoint_put(cp, NAMES_KEY, names, len);
+  }
   /* a cycle under way can still be undone after a restart */
   for (size_t i = 0; !rc && i < run->n_modules; i++) {
     struct run_module *mod = &run->modules[i];
@@ -807,7 +864,8 @@ int breach_run_restore(breach_run *run, const char *path)
   breach_ctx *ctx = run->ctx;
   breach_checkpoint *cp = NULL;
   BREACH_CALL(breach_checkpoint_open(ctx, path, &cp));
-  int rc = load_state(run, cp, true, path);
+  int rc = check_names(run, cp, path);
+  if (!rc) rc = load_state(run, cp, true, path);
   uint64_t hash = 0;
   size_t bytes = sizeof hash;
   if (!rc) rc = breach_checkpoint_get(cp, SCENE_HASH_KEY, &hash, &bytes);
