@@ -501,12 +501,12 @@ static int open_impl(breach_results *r, const char *dir)
   /* a running breach holds the file's lock: reading must not need it */
   if (fapl >= 0) H5Pset_file_locking(fapl, false, true);
   r->file = H5Fopen(r->path, H5F_ACC_RDONLY, fapl >= 0 ? fapl : H5P_DEFAULT);
+  /* read the error before the next call clears it */
+  char what[256] = "";
+  if (r->file < 0) h5_what(what, sizeof what);
   if (fapl >= 0) H5Pclose(fapl);
-  if (r->file < 0) {
-    char what[256];
-    return BREACH_ERROR(ctx, BREACH_ERR_INPUT, "%s: not an HDF5 file (%s)",
-                        r->path, h5_what(what, sizeof what));
-  }
+  BREACH_CHECK(r->file >= 0, ctx, BREACH_ERR_INPUT,
+               "%s: truncated or not an HDF5 file (%s)", r->path, what);
   BREACH_CALL(read_mesh(r));
   return read_steps(r);
 }
