@@ -9,6 +9,7 @@ unit_tests += {
   'registry' : files('registry.c'),
   'scheduler' : files('scheduler.c'),
   'run-hooks' : files('run-hooks.c'),
+  'io-faults' : files('io-faults.c'),
 }
 
 # scene, parameters, units
