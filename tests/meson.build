@@ -39,6 +39,15 @@ test('unit/plot-cli', find_program('cli/plot.sh'),
   depends : breach_plugin_targets,
   timeout : 120)
 
+# Restarts that fail leave the run directory as it was; locking, a full
+# disk, a cut run.h5.
+test('unit/io', find_program('cli/io.sh'),
+  args : [breach_exe],
+  env : plot_cli_env,
+  suite : 'unit',
+  depends : breach_plugin_targets,
+  timeout : 120)
+
 test('unit/scene-reference', find_program('cli/scene-reference.sh'),
   args : [breach_exe],
   env : test_env,
