@@ -49,6 +49,13 @@ done
 grep -q "ABI 3.0" "$tmp/plugins" || fail "breach plugins does not flag test-abi"
 "$breach" plugins -d ergun | grep -q "diameter\|porosity\|constant" ||
   fail "breach plugins -d ergun shows no parameters"
+# the fields a module and a transfer declare, from their own init
+"$breach" plugins -d diffusion | grep -q '^| `diffusion_source` | reads, optional | node | 1 | 1/s' ||
+  fail "breach plugins -d diffusion does not list its optional read"
+"$breach" plugins -d pfem2 | grep -q '^| `seepage_drag` | reads, optional | node | dim' ||
+  fail "breach plugins -d pfem2 does not list seepage_drag"
+"$breach" plugins -d copy | grep -q '^| `pressure_copy` | writes' ||
+  fail "breach plugins -d copy does not list what it writes"
 "$breach" version | grep -q "plugin ABI 2.0" || fail "breach version"
 "$breach" check "$BREACH_SOURCE_ROOT/examples/demo/scene.yaml" >/dev/null 2>&1 ||
   fail "breach check on the demo failed"
