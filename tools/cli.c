@@ -334,6 +334,7 @@ static void reference_entry(void *user, const struct breach_plugin_entry *e)
   if (strncmp(e->plugin->name, "test-", 5) == 0) return; /* test plugins */
   struct describe d = {.name = e->plugin->name};
   describe_entry(&d, e);
+  free(d.example);
 }
 
 static int cmd_doc(breach_ctx *ctx, const char *what)
