@@ -1282,6 +1282,54 @@ int breach_output_probe(breach_output *out, double t)
   return BREACH_OK;
 }
 
+/* CSV file i of the output (the probes, then the series), or NULL. */
+static FILE *csv_at(const breach_output *out, size_t i, const char **path)
+{
+  if (i < out->n_probes) {
+    *path = out->probes[i].path;
+    return out->probes[i].csv;
+  }
+  *path = out->series[i - out->n_probes]->path;
+  return out->series[i - out->n_probes]->csv;
+}
+
+size_t breach_output_csv_count(const breach_output *out)
+{
+  return out ? out->n_probes + out->n_series : 0;
+}
+
+int breach_output_csv_mark(breach_output *out, long *offsets, size_t n)
+{
+  for (size_t i = 0; i < n; i++) {
+    const char *path;
+    FILE *f = i < breach_output_csv_count(out) ? csv_at(out, i, &path) : NULL;
+    offsets[i] = -1;
+    if (!f) continue;
+    if (fflush(f) != 0 || (offsets[i] = ftell(f)) < 0) {
+      out->failed = true;
+      return BREACH_ERROR(out->ctx, BREACH_ERR_IO, "output: cannot write "
+                          "'%s': %s", path, strerror(errno));
+    }
+  }
+  return BREACH_OK;
+}
+
+int breach_output_csv_rewind(breach_output *out, const long *offsets, size_t n)
+{
+  for (size_t i = 0; i < n; i++) {
+    const char *path;
+    FILE *f = i < breach_output_csv_count(out) ? csv_at(out, i, &path) : NULL;
+    if (!f || offsets[i] < 0) continue;
+    if (fflush(f) != 0 || ftruncate(fileno(f), (off_t)offsets[i]) != 0 ||
+        fseek(f, offsets[i], SEEK_SET) != 0) {
+      out->failed = true;
+      return BREACH_ERROR(out->ctx, BREACH_ERR_IO, "output: cannot cut '%s' "
+                          "back to an undone step: %s", path, strerror(errno));
+    }
+  }
+  return BREACH_OK;
+}
+
 static int flush_csv(breach_output *out)
 {
   for (size_t i = 0; i < out->n_probes + out->n_series; i++) {

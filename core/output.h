@@ -32,6 +32,13 @@ int breach_output_write(breach_output *out, double t);
 /* Sample probes whose interval has passed (call after each accepted step). */
 int breach_output_probe(breach_output *out, double t);
 int breach_output_flush(breach_output *out);
+/* The CSV files (probes and series) the output writes, and their ends:
+ * mark stores the byte offset of each of the first n (flushing them; -1
+ * for a file not open yet), rewind cuts them back to those offsets, so
+ * that steps undone after the mark leave no rows.  Errors name the file. */
+size_t breach_output_csv_count(const breach_output *out);
+int breach_output_csv_mark(breach_output *out, long *offsets, size_t n);
+int breach_output_csv_rewind(breach_output *out, const long *offsets, size_t n);
 void breach_output_destroy(breach_output **out);
 
 /* Checkpoints: one HDF5 file holding every STATE field (all history slots),

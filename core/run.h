@@ -40,6 +40,8 @@ struct run_module {
   breach_checkpoint *mark;
   double mark_t;         /* [s] scheduler time of the snapshot */
   long mark_steps;       /* accepted steps then; -1: no snapshot yet */
+  long *csv_marks;       /* the CSV files' ends then (n_csv_marks) */
+  size_t n_csv_marks;
   /* scheduler state, saved in checkpoints */
   int k;                 /* steps in the current cycle */
   long since;            /* scheduler steps since the last advance */

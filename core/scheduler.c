@@ -408,6 +408,7 @@ static int take_mark(breach_run *run, struct run_module *mod)
   breach_checkpoint_memory_clear(mod->mark);
   mod->mark_t = run->clock.t;
   mod->mark_steps = run->clock.steps;
+  BREACH_CALL(breach_output_csv_mark(run->out, mod->csv_marks, mod->n_csv_marks));
   return save_state(run, mod->mark, true);
 }
 
@@ -432,6 +433,8 @@ static int undo_cycle(breach_run *run, int i, double t_new, const char *why)
   /* what counts work done survives the rewind */
   const struct run_clock now = run->clock;
   BREACH_CALL(load_state(run, mod->mark, true, "cycle snapshot"));
+  /* the rows of the undone steps go too */
+  BREACH_CALL(breach_output_csv_rewind(run->out, mod->csv_marks, mod->n_csv_marks));
   run->clock.rejected = now.rejected;
   run->clock.cycles_undone = now.cycles_undone + 1;
   run->clock.coupled_steps = now.coupled_steps;
@@ -1091,6 +1094,9 @@ int breach_run_prepare(breach_run *run)
     char name[160];
     snprintf(name, sizeof name, "cycle snapshot of module '%s'", mod->name);
     BREACH_CALL(breach_checkpoint_memory_create(ctx, name, reserve, &mod->mark));
+    mod->n_csv_marks = breach_output_csv_count(run->out);
+    mod->csv_marks = breach_calloc(ctx, mod->n_csv_marks + 1, sizeof *mod->csv_marks);
+    if (!mod->csv_marks) return BREACH_ERR_NOMEM;
     /* sizes the arena: the time loop then only reuses it */
     BREACH_CALL(save_state(run, mod->mark, true));
     breach_checkpoint_memory_clear(mod->mark);
@@ -1132,8 +1138,11 @@ int breach_run_prepare(breach_run *run)
 
 void breach_run_release(breach_run *run)
 {
-  for (size_t i = 0; i < run->n_modules; i++)
+  for (size_t i = 0; i < run->n_modules; i++) {
     breach_checkpoint_close(&run->modules[i].mark);
+    free(run->modules[i].csv_marks);
+    run->modules[i].csv_marks = NULL;
+  }
   struct run_coupling *c = &run->coupling;
   breach_checkpoint_close(&c->start);
   free(c->x);

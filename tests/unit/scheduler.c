@@ -207,6 +207,21 @@ static void test_restart(breach_ctx *ctx)
 }
 
 
+/* Whether two files hold the same bytes (and both exist). */
+static bool same_file(const char *a, const char *b)
+{
+  FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+  bool same = fa && fb;
+  while (same) {
+    int ca = getc(fa), cb = getc(fb);
+    same = ca == cb;
+    if (ca == EOF || cb == EOF) break;
+  }
+  if (fa) fclose(fa);
+  if (fb) fclose(fb);
+  return same;
+}
+
 /* A rejected cycle of a sub-cycled module goes back to the cycle's start
  * and is redone with smaller steps.  Steps are powers of two, growth 1:
  * the redone run takes exactly the steps of a run started with the capped
@@ -218,7 +233,9 @@ static void test_cycle_undo(breach_ctx *ctx)
     "modules:\n"
     "  - {name: fast, plugin: test-decay, params: {field: fast_u, rate: 1.0}}\n"
     "  - {name: slow, plugin: test-decay, subcycle: 4,\n"
-    "     params: {field: slow_u, rate: 3.0, slope: 0.5%s}}\n";
+    "     params: {field: slow_u, rate: 3.0, slope: 0.5%s}}\n"
+    "output:\n"
+    "  probes: [{name: fast, points: [[0.5, 0.5]], fields: [fast_u]}]\n";
   char body[1024];
   snprintf(body, sizeof body, fmt, "", ", reject_once_at: 0.125");
   breach_run *a = open_run(ctx, scene_file("undo.yaml", body), out_dir("undo"), NULL);
@@ -246,6 +263,12 @@ static void test_cycle_undo(breach_ctx *ctx)
               "the redone cycle differs from a run that took its steps");
   breach_run_destroy(&a);
   breach_run_destroy(&b);
+  /* the probe rows of the undone steps are gone: both files alike */
+  char pa[4200], pb[4200];
+  snprintf(pa, sizeof pa, "%s/probe-fast.csv", out_dir("undo"));
+  snprintf(pb, sizeof pb, "%s/probe-fast.csv", out_dir("undo-ref"));
+  T_CHECK_MSG(same_file(pa, pb), "%s and %s differ: rows of the undone "
+              "steps were kept", pa, pb);
 
   /* a cycle that keeps failing stops the run with one line */
   const char *scene = scene_file("undo-fail.yaml",
