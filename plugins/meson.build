@@ -24,7 +24,6 @@ breach_plugins = {
   'module-pfem2' : [files('structure/pfem2.c', 'structure/pfem2-particles.c',
                           'structure/pfem2-solve.c'), [], true],
   'module-test-decay' : [files('test/decay.c'), [], false],
-  'transfer-test-affine' : [files('test/affine.c'), [], false],
   'module-test-broken-counter' : [files('test/broken-counter.c'), [], false],
   'resistance-test-faulty' : [files('test/faulty-law.c'), [], false],
   'resistance-test-abi' : [files('test/abi-law.c'), [], false],

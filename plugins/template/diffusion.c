@@ -39,6 +39,9 @@
  * dt <= h_min^2 / (2 dim kappa) on acute meshes; the margin covers the
  * obtuse elements of an unstructured mesh. */
 #define DIFFUSION_SAFETY 0.5
+/* [1] a step this much longer than the stable one is the scheduler's
+ * rounding of an output time, not an unstable step */
+#define DIFFUSION_DT_ROUNDING 1e-12
 
 struct diffusion {
   const struct breach_env *env;
@@ -179,7 +182,7 @@ static int diffusion_advance(void *state, double t, double dt)
 {
   struct diffusion *s = state;
   const struct breach_mesh *m = s->env->mesh;
-  if (dt > s->dt_stable * (1 + 1e-12)) return BREACH_RETRY;
+  if (dt > s->dt_stable * (1 + DIFFUSION_DT_ROUNDING)) return BREACH_RETRY;
   double *u = breach_field_data(s->u, 0);
   const double *src = s->source ? breach_field_data(s->source, 0) : NULL;
   double *rate = s->rate;

@@ -1,5 +1,7 @@
 /* copy: node-to-node transfer between two fields on the same mesh, with an
- * optional scale factor.  The simplest transfer, and the one PFEM-2 coupling
+ * optional scale factor and offset (to = scale from + offset; two of them
+ * chained make the affine fixed-point map the scheduler's coupling tests
+ * iterate).  The simplest transfer, and the one PFEM-2 coupling
  * uses (water and rockfill share one mesh). */
 #include <breach/plugin.h>
 
@@ -10,6 +12,7 @@ struct copy {
   const char *from_name, *to_name;
   breach_field *from, *to;
   double scale;
+  double offset;           /* in the fields' unit */
 };
 
 static const struct breach_param copy_params[] = {
@@ -19,6 +22,8 @@ static const struct breach_param copy_params[] = {
    "field to write: same location and components"},
   {"scale", BREACH_PARAM_DOUBLE, "1", "1.0", 0, 0, 0, NULL, 0,
    "factor applied to every value"},
+  {"offset", BREACH_PARAM_DOUBLE, NULL, "0.0", 0, 0, 0, NULL, 0,
+   "added to every scaled value (in the fields' unit)"},
   {"location", BREACH_PARAM_CHOICE, NULL, "node", 0, 0, 0, "node|element", 0,
    "where both fields live"},
   {"components", BREACH_PARAM_INT, NULL, "1", -1, 64, 0, NULL, 0,
@@ -33,6 +38,7 @@ static int copy_init(void *state, const struct breach_env *env)
   c->from_name = breach_param_string(env->params, "from");
   c->to_name = breach_param_string(env->params, "to");
   c->scale = breach_param_double(env->params, "scale");
+  c->offset = breach_param_double(env->params, "offset");
   BREACH_CHECK(strcmp(c->from_name, c->to_name) != 0, env->ctx, BREACH_ERR_INPUT,
                "%s: copy: 'from' and 'to' are the same field '%s'",
                breach_snode_where(env->node), c->from_name);
@@ -72,7 +78,7 @@ static int copy_apply(void *state, double t, double dt)
   const size_t n = (size_t)breach_field_count(c->from) *
                    (size_t)breach_field_ncomp(c->from);
 #pragma omp parallel for schedule(static)
-  for (size_t i = 0; i < n; i++) dst[i] = c->scale * src[i];
+  for (size_t i = 0; i < n; i++) dst[i] = c->scale * src[i] + c->offset;
   (void)t;
   (void)dt;
   return BREACH_OK;

@@ -27,7 +27,7 @@ is_known() {
 "$breach" conformance >"$tmp/all" 2>&1
 cat "$tmp/all"
 grep -q '^conformance: ' "$tmp/all" || fail "no summary line"
-for p in fluid-levelset pfem2 copy test-decay test-affine; do
+for p in fluid-levelset pfem2 copy test-decay; do
   [ "$(grep -c "^[a-z]* *$p " "$tmp/all")" -eq 4 ] || fail "$p: not four checks"
 done
 grep -q "test-broken-counter" "$tmp/all" && fail "test-broken-* must be skipped unless named"

@@ -1,7 +1,7 @@
 /* Scheduler end to end with the test-decay module: exactness through
  * rejections and retries, NaN traps, fatal failures, sub-cycling and its
  * policies, undoing a rejected cycle, coupling iterations (with the
- * test-affine transfer), checkpoint and restart bit for bit, interruption,
+ * copy transfer with scale and offset), checkpoint and restart bit for bit, interruption,
  * and scene errors. */
 #include "ctx.h"
 #include "fields.h"
@@ -348,10 +348,10 @@ static long coupled_run(breach_ctx *ctx, const char *name, const char *coupling,
     "modules:\n"
     "  - {plugin: test-decay, params: {rate: 0}}\n"
     "transfers:\n"
-    "  - {name: y_from_x, plugin: test-affine,\n"
-    "     params: {from: aff_x, to: aff_y, a: %g, b: %g}}\n"
-    "  - {name: x_from_y, plugin: test-affine,\n"
-    "     params: {from: aff_y, to: aff_x, a: %g, b: %g}}\n",
+    "  - {name: y_from_x, plugin: copy,\n"
+    "     params: {from: aff_x, to: aff_y, scale: %g, offset: %g}}\n"
+    "  - {name: x_from_y, plugin: copy,\n"
+    "     params: {from: aff_y, to: aff_x, scale: %g, offset: %g}}\n",
     coupling, AFF_C, AFF_D, AFF_A, AFF_B);
   char dir[256];
   snprintf(dir, sizeof dir, "%s.out", name);
@@ -388,8 +388,8 @@ static void test_coupling(breach_ctx *ctx)
     "modules:\n"
     "  - {plugin: test-decay, params: {rate: 0}}\n"
     "transfers:\n"
-    "  - {name: y_from_x, plugin: test-affine, params: {from: aff_x, to: aff_y, a: 0.9}}\n"
-    "  - {name: x_from_y, plugin: test-affine, params: {from: aff_y, to: aff_x, a: 0.9, b: 1}}\n");
+    "  - {name: y_from_x, plugin: copy, params: {from: aff_x, to: aff_y, scale: 0.9}}\n"
+    "  - {name: x_from_y, plugin: copy, params: {from: aff_y, to: aff_x, scale: 0.9, offset: 1}}\n");
   breach_run *run = open_run(ctx, scene, out_dir("couple-fail"), NULL);
   if (run) {
     T_ERR(ctx, breach_run_execute(run), BREACH_ERR_SOLVER,
