@@ -83,6 +83,15 @@
  * a sliver step of its own and wrote its output twice), far below any
  * change of the step that matters. */
 #define STEP_SNAP_FRACTION 1e-6
+/* A step that would leave less than a tenth of itself before its stop
+ * time (t_stop - t < STEP_SPLIT dt) is split into two equal ones instead
+ * of a full step and a sliver: the projection's pressure increment goes
+ * as 1 / dt on what the wet set's change leaves of the divergence, and a
+ * sliver step of 6e-5 s after 8e-3 s ones (dam A1 reaching its end time)
+ * put a bottom head of -1 m into the last output.  A wider split (any
+ * remainder below one step) changes the steps of most runs that write
+ * often, to no gain. */
+#define STEP_SPLIT 1.1
 /* Wall time between progress updates on a terminal / in a log [s]. */
 #define PROGRESS_LINE_PERIOD 0.25
 #define PROGRESS_LOG_PERIOD 10.0
@@ -815,6 +824,9 @@ static int step(breach_run *run)
                  run->dt_min, why[0] ? why : "stable step too small");
     double t_new = t + dt;
     if (t_new >= t_stop - STEP_SNAP_FRACTION * dt) t_new = t_stop;
+    /* no sliver before a stop: the step goes half way, and the next one
+     * lands (STEP_SPLIT) */
+    else if (t_stop - t < STEP_SPLIT * dt) t_new = t + 0.5 * (t_stop - t);
     double dt_try = t_new - t;
     BREACH_CALL(breach_fields_begin_step(run->fields));
     int who = -1;

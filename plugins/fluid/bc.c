@@ -137,7 +137,8 @@ static void group_measure(const struct fluid *f, int tag, double *area,
 /* Read one entry's velocity: [m/s] vector, or the discharge as a uniform
  * normal inflow over the group. */
 static int entry_velocity(struct fluid *f, const breach_snode *entry,
-                          enum fluid_bc_type type, int tag, double *u)
+                          enum fluid_bc_type type, int tag, double *u,
+                          struct fluid_inlet *inlet)
 {
   const int d = f->dim;
   const breach_snode *value = breach_snode_get(entry, "value");
@@ -173,6 +174,8 @@ static int entry_velocity(struct fluid *f, const breach_snode *entry,
                "boundary faces to carry a discharge", breach_snode_where(entry),
                f->name);
   for (int a = 0; a < d; a++) u[a] = -q / w / area * normal[a];
+  inlet->q = q / w;
+  for (int a = 0; a < d; a++) inlet->normal[a] = normal[a];
   return BREACH_OK;
 }
 
@@ -205,13 +208,32 @@ static void close_walls(struct fluid *f)
     f->bface_closed[b] = 0;
     for (int c = 0; c < d; c++) open[m->bface[(size_t)b * (size_t)d + (size_t)c]] = 1;
   }
+  /* a wall face with an inlet node (a given nonzero velocity): its wall
+   * nodes are open but beside an inlet (FLUID_OPEN_BESIDE_INLET) */
+  for (breach_idx b = 0; b < m->n_bfaces; b++) {
+    const breach_idx *v = m->bface + (size_t)b * (size_t)d;
+    bool inlet = false, wall = false;
+    for (int c = 0; c < d; c++) {
+      const double *uf = f->ufix + (size_t)v[c] * (size_t)d;
+      double un = 0;
+      for (int a = 0; a < d; a++) un += uf[a] * uf[a];
+      inlet |= f->node_bc[v[c]] == FLUID_NODE_FIXED && un > 0;
+      wall |= f->node_bc[v[c]] == FLUID_NODE_SLIP;
+    }
+    if (inlet && wall)
+      for (int c = 0; c < d; c++)
+        if (f->node_bc[v[c]] == FLUID_NODE_SLIP) open[v[c]] = FLUID_OPEN_BESIDE_INLET;
+  }
 }
 
 int fluid_bc_read(struct fluid *f, const breach_snode *list)
 {
   const struct breach_mesh *m = f->mesh;
   const int d = f->dim;
-  for (breach_idx i = 0; i < f->n; i++) f->res_level[i] = NAN;
+  for (breach_idx i = 0; i < f->n; i++) {
+    f->res_level[i] = NAN;
+    f->inlet_of[i] = -1;
+  }
   if (!list || breach_snode_kind(list) == BREACH_SNODE_NULL) return BREACH_OK;
   BREACH_CHECK(breach_snode_kind(list) == BREACH_SNODE_SEQ, f->ctx,
                BREACH_ERR_INPUT, "%s: %s: boundaries must be a list of "
@@ -250,7 +272,14 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
         const breach_snode *value = breach_snode_get(entry, "value");
         if (value) BREACH_CALL(breach_snode_double(f->ctx, value, "Pa", &p));
       } else if (!slip) {
-        BREACH_CALL(entry_velocity(f, entry, type, tag, u));
+        struct fluid_inlet inlet = {0};
+        BREACH_CALL(entry_velocity(f, entry, type, tag, u, &inlet));
+        if (type == FLUID_BC_DISCHARGE) {
+          BREACH_CHECK(f->n_inlets < FLUID_MAX_INLETS, f->ctx, BREACH_ERR_INPUT,
+                       "%s: %s: more than %d discharge boundaries",
+                       breach_snode_where(entry), f->name, FLUID_MAX_INLETS);
+          f->inlets[f->n_inlets++] = inlet;
+        }
       }
       for (breach_idx b = 0; b < m->n_bfaces; b++) {
         if (m->bface_tag[b] != tag) continue;
@@ -277,6 +306,7 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
               f->wall_area[i] += m->bface_area[b] / d;
           } else {
             f->node_bc[i] = FLUID_NODE_FIXED;
+            f->inlet_of[i] = type == FLUID_BC_DISCHARGE ? f->n_inlets - 1 : -1;
             for (int a = 0; a < d; a++) f->ufix[(size_t)i * (size_t)d + (size_t)a] = u[a];
             /* an inlet with a level: the incoming stream's surface, so
              * that the inlet's nodes below it stay wet and the whole
@@ -326,7 +356,7 @@ void fluid_bc_apply_dry(const struct fluid *f, double *u)
 {
 #pragma omp parallel for schedule(static)
   for (breach_idx q = f->n_active; q < f->n_band; q++)
-    if (!f->node_open[f->band[q]]) apply_node(f, f->band[q], u, true);
+    if (f->node_open[f->band[q]] != FLUID_OPEN) apply_node(f, f->band[q], u, true);
 }
 
 int fluid_materials_read(struct fluid *f, const breach_snode *list)
@@ -465,6 +495,54 @@ void fluid_face_water_mass(int d, const double *ph, double *w)
   }
 }
 
+/* Whether the ledger counts the face flux at node i (fluid_boundary_flux):
+ * every wet node, and with thin_film the dry band nodes too. */
+static bool flux_counted(const struct fluid *f, breach_idx i)
+{
+  return f->thin_film ? f->layer[i] >= 0 : f->layer[i] == 0;
+}
+
+/* The measure M of a discharge group at this phi: the flux the ledger
+ * counts (fluid_boundary_flux) through every face that counts, when the
+ * group's nodes carry a unit inflow along -normal and every other node
+ * none.  The wall nodes beside the group are slip (fluid_bc_apply_dry), so
+ * they carry none through the faces they share with it; the inlet's
+ * velocity q / M then brings in q.  The static measure of the whole faces
+ * (group_measure) over-counted the faces the surface cuts and the wall
+ * faces beside the inlet, whose water is only the part below the
+ * surface. */
+void fluid_bc_discharge(struct fluid *f, const double *phi)
+{
+  if (f->n_inlets == 0) return;
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  double measure[FLUID_MAX_INLETS] = {0};
+  for (breach_idx b = 0; b < m->n_bfaces; b++) {
+    if (f->bface_closed[b]) continue;
+    const breach_idx *v = m->bface + (size_t)b * (size_t)d;
+    int k = -1;
+    for (int c = 0; c < d && k < 0; c++) k = f->inlet_of[v[c]];
+    if (k < 0) continue;
+    const double *nrm = m->bface_normal + (size_t)b * (size_t)d;
+    double ph[FLUID_MAX_DIM], w[FLUID_MAX_DIM * FLUID_MAX_DIM], nn = 0;
+    for (int c = 0; c < d; c++) ph[c] = f->free_surface ? phi[v[c]] : -1.0;
+    for (int a = 0; a < d; a++) nn -= f->inlets[k].normal[a] * nrm[a];
+    fluid_face_water_mass(d, ph, w);
+    for (int c = 0; c < d; c++) {
+      if (!flux_counted(f, v[c])) continue;
+      for (int e = 0; e < d; e++)
+        if (f->inlet_of[v[e]] == k) measure[k] -= w[c * d + e] * nn * m->bface_area[b];
+    }
+  }
+  for (breach_idx i = 0; i < f->n; i++) {
+    const int k = f->inlet_of[i];
+    if (k < 0 || !(measure[k] > 0)) continue;
+    for (int a = 0; a < d; a++)
+      f->ufix[(size_t)i * (size_t)d + (size_t)a] =
+          -f->inlets[k].q / measure[k] * f->inlets[k].normal[a];
+  }
+}
+
 void fluid_boundary_flux(struct fluid *f, const double *ustar)
 {
   const struct breach_mesh *m = f->mesh;
@@ -507,8 +585,7 @@ void fluid_boundary_flux(struct fluid *f, const double *ustar)
    * what leaves through it besides the face flux */
   double in = 0, out = 0;
   for (breach_idx i = 0; i < f->n; i++) {
-    if ((f->thin_film ? f->layer[i] < 0 : f->layer[i] != 0) ||
-        (f->bface_flux[i] == 0 && !f->pfixed[i]))
+    if (!flux_counted(f, i) || (f->bface_flux[i] == 0 && !f->pfixed[i]))
       continue;
     double r = 0;
     if (f->pfixed[i] && f->layer[i] == 0) {

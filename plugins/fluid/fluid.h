@@ -13,6 +13,8 @@
 #include <stdio.h>
 
 #define FLUID_MAX_DIM 3
+/* Discharge boundaries of one instance (a scene has one or two). */
+#define FLUID_MAX_INLETS 16
 /* Bytes of a message kept while another one is composed. */
 #define FLUID_MESSAGE_BYTES 512
 
@@ -220,6 +222,18 @@ struct fluid {
   double *bface_flux;      /* n [m^d/s] */
   unsigned char *bface_closed; /* n_bfaces: a wall face with no open node */
   unsigned char *node_open;    /* n: on an open face (bc.c: close_walls) */
+/* node_open values */
+#define FLUID_OPEN 1              /* on an open face: keeps its extrapolated velocity when dry */
+#define FLUID_OPEN_BESIDE_INLET 2 /* a wall node of a wall face with an inlet node: slip when dry */
+  /* discharge inlets (bc.c: fluid_bc_discharge): the normal velocity at
+   * a group's nodes is set each step so that the flux counted through the
+   * wet part of its faces and of the wall faces beside it is the discharge */
+  struct fluid_inlet {
+    double q;                     /* [m^d/s] discharge (per width in 2D) */
+    double normal[FLUID_MAX_DIM]; /* mean outward normal of the group */
+  } inlets[FLUID_MAX_INLETS];
+  int n_inlets;
+  int *inlet_of;           /* n: the discharge group of a node, -1 none */
   double flux_in, flux_out; /* [m^d/s] of the last step (consistent) */
   double rate_in, rate_out; /* [m^d/s] of the last accepted step */
 
@@ -335,6 +349,10 @@ int fluid_initial_read(struct fluid *f, const breach_snode *node);
 
 /* Read the `boundaries` tree and fill the per-node conditions. */
 int fluid_bc_read(struct fluid *f, const breach_snode *list);
+/* The discharge inlets' velocities from the wet part of their faces
+ * under phi (after fluid_layers on it), so that the counted inflow is the
+ * discharge; a group with no wet face keeps its last velocity. */
+void fluid_bc_discharge(struct fluid *f, const double *phi);
 /* Impose the velocity conditions on u (n * dim) at the nodes of `list`. */
 void fluid_bc_apply(const struct fluid *f, double *u);
 /* The slip conditions on the dry band's wall nodes of u that are not open

@@ -54,13 +54,13 @@ static const struct breach_param fluid_params[] = {
    "local water speed, so that the water volume follows the boundary "
    "fluxes and a still surface stays still (the reference solver has no "
    "such correction and gains or loses water)"},
-  {"local_volume", BREACH_PARAM_BOOL, NULL, "false", 0, 0, 0, NULL, 0,
+  {"local_volume", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "before the volume correction's shift, take out in every element the "
    "surface crossed the water the level set gained there against what the "
-   "velocity carried in through the element's faces (the dam with its "
-   "flume meshed keeps its reservoir; dam B1's inlet then lets 10 % more "
-   "than its discharge in, so it is off by default; see "
-   "docs/theory-fluid.md, Volume correction)"},
+   "velocity carried in through the element's faces (with it a dam whose "
+   "flume is meshed keeps its reservoir and a dam-break front keeps its "
+   "speed; applies with conserve_volume only; see docs/theory-fluid.md, "
+   "Volume correction)"},
   {"thin_film", BREACH_PARAM_BOOL, NULL, "true", 0, 0, 0, NULL, 0,
    "resolve films thinner than an element on walls: a dry node over a "
    "film takes the normal velocity that makes its wet elements "
@@ -157,11 +157,13 @@ static int fluid_init(void *state, const struct breach_env *env)
       strcmp(breach_param_string(env->params, "porosity_from"), "materials") == 0;
   /* the local step comes before the correction's closing shift and
    * exists only with it */
-  BREACH_CHECK(!f->local_volume || f->conserve_volume, f->ctx,
+  BREACH_CHECK(!breach_param_given(env->params, "local_volume") ||
+                   !f->local_volume || f->conserve_volume, f->ctx,
                BREACH_ERR_INPUT, "%s: %s: local_volume needs conserve_volume: "
                "true (it is the first step of the volume correction)",
                breach_snode_where(breach_param_node(env->params, "local_volume")),
                f->name);
+  f->local_volume = f->local_volume && f->conserve_volume;
   BREACH_CHECK(f->dim == 2 || f->dim == 3, f->ctx, BREACH_ERR_INPUT,
                "%s: the mesh must be 2D or 3D", f->name);
   BREACH_CHECK(f->law, f->ctx, BREACH_ERR_INPUT, "%s: a resistance law is "
@@ -216,6 +218,7 @@ static int alloc_work(struct fluid *f)
   f->node_bc = breach_alloc(f->ctx, n, 1, f->name);
   f->bface_closed = breach_alloc(f->ctx, (size_t)f->mesh->n_bfaces, 1, f->name);
   f->node_open = breach_alloc(f->ctx, n, 1, f->name);
+  f->inlet_of = breach_alloc(f->ctx, n, sizeof *f->inlet_of, f->name);
   f->pfixed = breach_alloc(f->ctx, n, 1, f->name);
   f->dfix = breach_alloc(f->ctx, n, 1, f->name);
   f->dfix_window = breach_alloc(f->ctx, n, 1, f->name);
@@ -244,7 +247,7 @@ static int alloc_work(struct fluid *f)
   for (size_t i = 0; i < n; i++) f->all_rows[i] = (breach_idx)i;
   if (!f->slip_basis || !f->slip_k || !f->node_bc || !f->pfixed || !f->dfix ||
       !f->active || !f->porous || !f->band || !f->layer || !f->queue ||
-      !f->known || !f->mark || !f->bface_closed || !f->node_open ||
+      !f->known || !f->mark || !f->bface_closed || !f->node_open || !f->inlet_of ||
       !f->dfix_window)
     return BREACH_ERR_NOMEM;
   return BREACH_OK;
@@ -525,6 +528,7 @@ static void fluid_destroy(void *state)
   free(f->node_bc);
   free(f->bface_closed);
   free(f->node_open);
+  free(f->inlet_of);
   free(f->pfixed);
   free(f->dfix);
   free(f->dfix_window);

@@ -958,6 +958,7 @@ int fluid_step(struct fluid *f, double t, double dt)
       breach_timer_stop(f->t_vol);
     }
     fluid_layers(f, phi);
+    fluid_bc_discharge(f, phi);
   }
 
   /* 4. momentum on the new wet set, dry band nodes keep the extrapolation */

@@ -66,6 +66,12 @@
  * and the flume from the reservoir, which takes longer to settle (drift
  * -0.8 % of Q over 80-120 s) */
 #define A1_MESHED_END 200.0
+/* [s] the meshed run's final window: the film on the flume surges, the
+ * outflow rising 5 % above Q for some 20 s at a time (at 150-180 s, mesh
+ * 0.1 m) while the store falls and refills by 0.7 %, so that its 40 s
+ * windows scatter by +-2 % of Q with the last bit of the inflow; over
+ * 80 s they average out */
+#define A1_MESHED_WINDOW 80.0
 
 /* [m] upstream depth of Dupuit-Forchheimer's dam carrying q. */
 static double dupuit_depth(double q)
@@ -140,15 +146,15 @@ static int phreatic_line(const char *dir, double *z, int max)
 /* The checks of one run of the example: steady ledger, the reservoir's
  * drift and its head against Dupuit-Forchheimer, its surface against its
  * head, the bottom heads; the upstream head into *head. */
-static void check_run(breach_run *run, double end, double *head)
+static void check_run(breach_run *run, double end, double window,
+                      double *head)
 {
   const double rg = A1_RHO * A1_G;
   double in, out, ds, tot[3];
-  T_CHECK(fluid_ledger(run->output_dir, "water", A1_WINDOW, &in, &out, &ds,
-                       tot));
+  T_CHECK(fluid_ledger(run->output_dir, "water", window, &in, &out, &ds, tot));
   printf("  last %g s: in %.5f m^2/s (Q %.5f, %+.2f %%), out %.5f m^2/s "
          "(out - in %+.2f %%, target %.0f %%), stored %+.2f %% of Q\n",
-         A1_WINDOW, in, A1_Q, 100 * (in - A1_Q) / A1_Q, out,
+         window, in, A1_Q, 100 * (in - A1_Q) / A1_Q, out,
          100 * (out - in) / in, 100 * A1_STEADY, 100 * ds / A1_Q);
   T_CHECK(fabs(in - A1_Q) < A1_INFLOW * A1_Q);
   T_CHECK(fabs(out - in) < A1_STEADY * A1_Q);
@@ -156,14 +162,13 @@ static void check_run(breach_run *run, double end, double *head)
   /* the reservoir's level over the window */
   const double xr = A1_RES_PROBE;
   double p0 = NAN, p1 = NAN;
-  T_CHECK(floor_pressure(run->output_dir, xr, end - A1_WINDOW, end, &p0,
-                         &p1));
+  T_CHECK(floor_pressure(run->output_dir, xr, end - window, end, &p0, &p1));
   const double H = p1 / rg;
   const double width = -A1_RES_X + A1_SLOPE * H; /* reservoir surface */
-  const double drift = (p1 - p0) / rg * width / A1_WINDOW;
+  const double drift = (p1 - p0) / rg * width / window;
   printf("  reservoir head at x = %.1f m: %.4f m at t = %g s, %.4f m at "
          "%g s: drift %+.2f %% of Q (target %.0f %%)\n", xr, p0 / rg,
-         end - A1_WINDOW, H, end, 100 * drift / A1_Q,
+         end - window, H, end, 100 * drift / A1_Q,
          100 * A1_STEADY);
   T_CHECK(fabs(drift) < A1_STEADY * A1_Q);
   const double Hd = dupuit_depth(A1_Q);
@@ -245,12 +250,12 @@ int main(void)
   double h_face = NAN, h_meshed = NAN;
   breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-a1", text);
   if (run) {
-    check_run(run, A1_END, &h_face);
+    check_run(run, A1_END, A1_WINDOW, &h_face);
     breach_run_destroy(&run);
   }
   run = t_failures ? NULL : fluid_run(ctx, "dam-a1-meshed", meshed);
   if (run) {
-    check_run(run, A1_MESHED_END, &h_meshed);
+    check_run(run, A1_MESHED_END, A1_MESHED_WINDOW, &h_meshed);
     printf("  flume meshed, local_volume: upstream head %.4f m against %.4f "
            "m with the seepage face (%+.2f %%, target %.0f %%)\n", h_meshed,
            h_face, 100 * (h_meshed - h_face) / h_face, 100 * A1_MESHED);

@@ -17,12 +17,14 @@
  *
  * The seepage balance sets the pond: of the inflow, the part that does
  * not run over the crest and out through the overflow face seeps through
- * the dam (measured on a section at x = 2.2 m), and Dupuit-Forchheimer
- * with Ergun's law (fluid-ergun-dupuit.h) over the reach from the crest's
- * downstream edge to the toe gives the head at that edge for it, within
- * 5 % as for dam A1 (Dupuit neglects the seepage face).  The pond behind
- * the screen stands level with that head.  If all of Q seeped through,
- * the same balance would put it at about 0.51 m. */
+ * the dam (measured on a section at x = 2.2 m), entering it through the
+ * crest.  Dupuit-Forchheimer with Ergun's law (fluid-ergun-dupuit.h) for
+ * that discharge gives the phreatic surface at the crest's downstream
+ * edge (all of it having entered) and at its upstream edge (as if all of
+ * it entered there); the still pond behind the screen stands between the
+ * two, within 5 % as for dam A1 (Dupuit neglects the seepage face).  If
+ * all of Q seeped through, the same balance would put it at about 0.51 m
+ * at the downstream edge. */
 #include "fluid-ergun-dupuit.h"
 #include "fluid-ledger.h"
 
@@ -34,9 +36,11 @@
 #define B1_END 110.0      /* [s] end time: steady after 40-80 s */
 #define B1_WINDOW 30.0    /* [s] final window */
 #define B1_STEADY 0.01    /* [1] out = in, and the drift, within 1 % of Q */
-#define B1_INFLOW 0.02    /* [1] ledger inflow vs Q: 1.7 % less enters
-                             (docs/theory-fluid.md); the defect this
-                             guards, a dry inlet node, costs 20 % */
+#define B1_INFLOW 0.02    /* [1] ledger inflow vs Q (measured +0.01 %: the
+                             inlet's velocity follows its wet faces each
+                             step); the defects this guards, a dry inlet
+                             node and water entering through the wall
+                             nodes beside the inlet, cost 20 % and 10 % */
 #define B1_RHO_G 9810.0   /* [Pa/m] rho g of the scene's water */
 #define B1_MATCH 1e-3     /* [m] a probe point within this of a station is it
                              (the probe's points are 0.05 m apart) */
@@ -46,6 +50,7 @@
 #define B1_BYTES 16384    /* the scene's text */
 #define B1_TOE 3.3        /* [m] downstream toe (scene geometry) */
 #define B1_CREST 1.8      /* [m] downstream edge of the crest (scene geometry) */
+#define B1_CREST_UP 1.5   /* [m] upstream edge of the crest (scene geometry) */
 #define B1_SECTION 2.2    /* [m] the seepage section, downstream of the crest */
 #define B1_SECTION_TOP 0.733 /* [m] the dam's surface there */
 #define B1_SECTION_N 400  /* points of the section probe */
@@ -162,19 +167,29 @@ int main(void)
       last = hs[k];
     }
     /* the seepage balance: the water that does not run over the crest
-     * seeps through the dam, and the head at the crest's downstream edge
-     * is Dupuit-Forchheimer's for that discharge over the reach from there
-     * to the toe; the pond behind the screen stands level with it */
+     * seeps through the dam, entering it over the crest (x = 1.5 to 1.8
+     * m) and flowing to the toe; Dupuit-Forchheimer for that discharge
+     * puts the phreatic surface at hd at the crest's downstream edge, and
+     * at most hu at its upstream edge (all of it entering there).  The
+     * pond under the screen is still water, level with the phreatic
+     * surface where the crest takes the water in: between hd and hu.  The
+     * bottom head under the crest lies below the surface, as the water
+     * there infiltrates downwards (printed, not checked) */
     const double qs = seepage(run->output_dir, B1_END - B1_WINDOW);
     const double hd = ergun_dupuit_depth(qs, B1_TOE - B1_CREST, B1_MAX_DEPTH);
+    const double hu = ergun_dupuit_depth(qs, B1_TOE - B1_CREST_UP, B1_MAX_DEPTH);
     const double hq = ergun_dupuit_depth(B1_Q, B1_TOE - B1_CREST, B1_MAX_DEPTH);
+    const double pond = hs[0];
     printf("  seepage at x = %g m: %.5f m^2/s (%.1f %% of Q; the rest leaves "
-           "over the crest); Dupuit-Forchheimer with Ergun from the crest's "
-           "edge: %.3f m (all of Q: %.3f m), head there %.3f m (%+.1f %%, "
-           "target %.0f %%); pond %.3f m\n", B1_SECTION, qs, 100 * qs / B1_Q,
-           hd, hq, hs[2], 100 * (hs[2] - hd) / hd, 100 * B1_DUPUIT, hs[0]);
+           "over the crest); Dupuit-Forchheimer with Ergun: %.3f m at the "
+           "crest's downstream edge, %.3f m at its upstream edge (all of Q: "
+           "%.3f m); pond %.3f m (%+.1f %% of the first, %+.1f %% of the "
+           "second; target within, +-%.0f %%); bottom head at the downstream "
+           "edge %.3f m\n", B1_SECTION, qs, 100 * qs / B1_Q, hd, hu, hq, pond,
+           100 * (pond - hd) / hd, 100 * (pond - hu) / hu, 100 * B1_DUPUIT,
+           hs[2]);
     T_CHECK(isfinite(qs) && qs > 0 && qs <= B1_Q);
-    T_CHECK(fabs(hs[2] - hd) < B1_DUPUIT * hd);
+    T_CHECK(pond > (1 - B1_DUPUIT) * hd && pond < (1 + B1_DUPUIT) * hu);
     breach_run_destroy(&run);
   }
   breach_ctx_destroy(&ctx);
