@@ -89,6 +89,31 @@ static void test_retry_exact(breach_ctx *ctx)
   breach_run_destroy(&run);
 }
 
+/* No sliver before a stop time: with dt_max 0.3 s and the end at 0.605 s
+ * the third step would leave 0.005 s; the second and third go half way
+ * each (0.1525 s) instead, and no step is shorter than a tenth of dt_max. */
+static void test_no_sliver(breach_ctx *ctx)
+{
+  const char *scene = scene_file("sliver.yaml",
+    "time: {end: 0.605, dt_max: 0.3}\n"
+    "modules:\n"
+    "  - {name: decay, plugin: test-decay, params: {rate: 1.0}}\n");
+  breach_run *run = open_run(ctx, scene, out_dir("sliver"), NULL);
+  if (!run) return;
+  double t = 0, shortest = INFINITY;
+  while (run->clock.t < 0.605 && !t_failures) {
+    T_OK(ctx, breach_run_step(run));
+    shortest = fmin(shortest, run->clock.t - t);
+    t = run->clock.t;
+  }
+  printf("  no sliver: %ld steps to t = %g s, shortest %g s\n",
+         run->clock.steps, run->clock.t, shortest);
+  T_CLOSE(run->clock.t, 0.605, 0);
+  T_CHECK(run->clock.steps == 3);
+  T_CLOSE(shortest, 0.1525, 1e-12);
+  breach_run_destroy(&run);
+}
+
 static void test_failures(breach_ctx *ctx)
 {
   const char *nan_scene = scene_file("nan.yaml",
@@ -528,6 +553,7 @@ int main(void)
 {
   breach_ctx *ctx = t_ctx();
   test_retry_exact(ctx);
+  test_no_sliver(ctx);
   test_failures(ctx);
   test_subcycle(ctx);
   test_cycle_undo(ctx);

@@ -1,6 +1,7 @@
-/* Start of dam A1 (examples/dam-a1) from its flooded state on the fine
- * mesh, h = 0.025 m: still water at 0.6 m over the reservoir and the dam,
- * which drains through its seepage face.  Before the dry band's closed
+/* Start of dam A1 (examples/dam-a1 with its slope a seepage face,
+ * fluid-dam-a1.h) from its flooded state on the fine mesh, h = 0.025 m:
+ * still water at 0.6 m over the reservoir and the dam, which drains
+ * through its seepage face.  Before the dry band's closed
  * wall nodes took the slip condition, the seepage-face nodes low on the
  * slope reached fluxes of m^2/s within 0.03 s and the step fell to dt_min.
  * The whole run to a steady state (250 s, 17 min) is in
@@ -9,7 +10,7 @@
  * boundaries' heads (0 at the free surface and the seepage face, 0.6 m in
  * the reservoir: Darcy flow's maximum principle), and the Darcy speed
  * stays below the Ergun speed of a head drop of 0.6 m over one element. */
-#include "fluid-test.h"
+#include "fluid-dam-a1.h"
 
 #include <math.h>
 
@@ -29,8 +30,10 @@ int main(void)
 {
   breach_ctx *ctx = t_ctx();
   static char text[ST_BYTES];
-  if (fluid_example_scene("dam-a1", "end: 200 s", ST_END, text, sizeof text))
+  if (fluid_example_scene("dam-a1", "end: 200 s", ST_END, text, sizeof text)) {
     T_CHECK(fluid_text_replace(text, sizeof text, "size: 0.05", ST_SIZE));
+    T_CHECK(a1_seepage_face(text, sizeof text));
+  }
   breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-a1-start", text);
   if (run) {
     double hlo, hhi, umax;

@@ -3,9 +3,12 @@
  * reach a steady state, discharge out equal to discharge in within 1 %.
  *
  * The example scene is run as it is, with two lines overridden to fit CI:
- * the mesh size (0.1 m instead of 0.05 m) and the end time.  It starts
- * from still water at 0.6 m over the reservoir and the dam; the dam
- * drains through its seepage face while the inlet fills the reservoir,
+ * the mesh size (0.1 m instead of 0.05 m) and the end time; and with its
+ * downstream slope a seepage face and no flume (fluid-dam-a1.h), the
+ * set-up the example had before, which must give the same upstream head
+ * within A1_MESHED.  The seepage-face run starts from still water at 0.6
+ * m over the reservoir and the dam, which drains through its seepage
+ * face while the inlet fills the reservoir,
  * with a time constant of some 20 s (reservoir area over the slope of the
  * dam's discharge with head), so the last A1_WINDOW seconds are steady.
  * The window is long against the reservoir's slosh period (2 L / sqrt(g
@@ -28,6 +31,7 @@
  *
  * The example's gauge `phreatic` gives the phreatic line; its vertical in
  * the reservoir must stand at the reservoir's bottom head. */
+#include "fluid-dam-a1.h"
 #include "fluid-ergun-dupuit.h"
 #include "fluid-ledger.h"
 
@@ -59,7 +63,7 @@
  * the first dry layer (measured 0.009 m at size 0.1 m) */
 #define A1_LEVEL 0.02
 /* [1] the upstream head with the flume meshed against the seepage face's:
- * the two describe the same outfall (measured -0.5 %; the uniform shift
+ * the two describe the same outfall (measured -0.58 %; the uniform shift
  * alone puts the reservoir 11 % low, docs/theory-fluid.md) */
 #define A1_MESHED 0.02
 /* [s] the meshed run's end: its start fills the dam's downstream part
@@ -199,64 +203,29 @@ static void check_run(breach_run *run, double end, double window,
   }
 }
 
-/* The example with the air over its downstream slope and A1_FLUME of
- * flume past the toe meshed (a wall-law floor to a free outfall) in
- * place of the seepage face, the water starting in the reservoir and the
- * dam's upstream part only, and the volume correction's local step
- * (`local_volume`): the film leaving the seepage face runs down the slope
- * and along the flume.  1 when every replacement was made. */
-static int meshed_downstream(char *text, size_t size)
-{
-  static const char *const edits[][2] = {
-    {"        points: [[-1, 0], [0, 0], [1.5, 1.0], [1.5, 1.4], [-1, 1.4], [-1, 0.4]]\n",
-     "        points: [[-1, 0], [0, 0], [1.5, 1.0], [1.5, 1.4], [-1, 1.4], [-1, 0.4]]\n"
-     "      - region: downstream\n"
-     "        points: [[1.5, 1.0], [1.8, 1.0], [3.3, 0], [4.3, 0], [4.3, 0.2], "
-     "[3.5, 0.2], [1.8, 1.4], [1.5, 1.4]]\n"},
-    {"      - {name: top, from: [1.5, 1.4], to: [1.5, 1.0]}\n"
-     "      - {name: crest, from: [1.5, 1.0], to: [1.8, 1.0]}\n"
-     "      - {name: downstream, from: [1.8, 1.0], to: [3.3, 0]}\n",
-     "      - {name: flume, from: [3.3, 0], to: [4.3, 0]}\n"
-     "      - {name: outfall, from: [4.3, 0], to: [4.3, 0.2]}\n"
-     "      - {name: top, from: [1.5, 1.4], to: [1.8, 1.4]}\n"
-     "      - {name: top, from: [1.8, 1.4], to: [3.5, 0.2]}\n"
-     "      - {name: top, from: [3.5, 0.2], to: [4.3, 0.2]}\n"},
-    {"        - {name: crest, type: pressure, value: 0 Pa}\n",
-     "        - {name: flume, type: wall_law}\n"
-     "        - {name: outfall, type: pressure, level: 0 m}\n"},
-    {"        - {name: downstream, type: pressure, level: 0 m}\n", ""},
-    /* the reservoir and the dam below the slope's height at the level */
-    {"initial: {level: 0.6 m}",
-     "initial: {boxes: [{min: [-2, -1], max: [2.4, 0.6]}]}\n      local_volume: true"},
-  };
-  int ok = 1;
-  for (size_t k = 0; k < sizeof edits / sizeof *edits; k++)
-    ok &= fluid_text_replace(text, size, edits[k][0], edits[k][1]);
-  return ok;
-}
-
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
-  static char text[A1_BYTES], meshed[A1_BYTES];
-  if (fluid_example_scene("dam-a1", "end: 200 s", A1_END, text, sizeof text))
+  static char text[A1_BYTES], face[A1_BYTES];
+  if (fluid_example_scene("dam-a1", "end: 200 s", A1_MESHED_END, text,
+                          sizeof text))
     T_CHECK(fluid_text_replace(text, sizeof text, "size: 0.05", A1_SIZE));
-  memcpy(meshed, text, sizeof meshed);
-  T_CHECK(meshed_downstream(meshed, sizeof meshed));
+  memcpy(face, text, sizeof face);
+  T_CHECK(a1_seepage_face(face, sizeof face));
   char end_from[32], end_to[32];
-  snprintf(end_from, sizeof end_from, "end: %g s", A1_END);
-  snprintf(end_to, sizeof end_to, "end: %g s", A1_MESHED_END);
-  T_CHECK(fluid_text_replace(meshed, sizeof meshed, end_from, end_to));
+  snprintf(end_from, sizeof end_from, "end: %g s", A1_MESHED_END);
+  snprintf(end_to, sizeof end_to, "end: %g s", A1_END);
+  T_CHECK(fluid_text_replace(face, sizeof face, end_from, end_to));
   double h_face = NAN, h_meshed = NAN;
-  breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-a1", text);
+  breach_run *run = t_failures ? NULL : fluid_run(ctx, "dam-a1-face", face);
   if (run) {
     check_run(run, A1_END, A1_WINDOW, &h_face);
     breach_run_destroy(&run);
   }
-  run = t_failures ? NULL : fluid_run(ctx, "dam-a1-meshed", meshed);
+  run = t_failures ? NULL : fluid_run(ctx, "dam-a1", text);
   if (run) {
     check_run(run, A1_MESHED_END, A1_MESHED_WINDOW, &h_meshed);
-    printf("  flume meshed, local_volume: upstream head %.4f m against %.4f "
+    printf("  the example (flume meshed): upstream head %.4f m against %.4f "
            "m with the seepage face (%+.2f %%, target %.0f %%)\n", h_meshed,
            h_face, 100 * (h_meshed - h_face) / h_face, 100 * A1_MESHED);
     T_CHECK(fabs(h_meshed - h_face) < A1_MESHED * h_face);
