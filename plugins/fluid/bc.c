@@ -355,8 +355,15 @@ void fluid_bc_apply(const struct fluid *f, double *u)
 void fluid_bc_apply_dry(const struct fluid *f, double *u)
 {
 #pragma omp parallel for schedule(static)
-  for (breach_idx q = f->n_active; q < f->n_band; q++)
-    if (f->node_open[f->band[q]] != FLUID_OPEN) apply_node(f, f->band[q], u, true);
+  for (breach_idx q = f->n_active; q < f->n_band; q++) {
+    const breach_idx i = f->band[q];
+    /* a discharge's dry node carries its velocity too, so that what enters
+     * through the faces the surface cuts is what fluid_bc_discharge
+     * measured (its extrapolated velocity let 0.3 % more in through a 3D
+     * inlet half under water) */
+    if (f->inlet_of[i] >= 0) apply_node(f, i, u, false);
+    else if (f->node_open[i] != FLUID_OPEN) apply_node(f, i, u, true);
+  }
 }
 
 int fluid_materials_read(struct fluid *f, const breach_snode *list)

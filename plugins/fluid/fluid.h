@@ -357,7 +357,8 @@ void fluid_bc_discharge(struct fluid *f, const double *phi);
 void fluid_bc_apply(const struct fluid *f, double *u);
 /* The slip conditions on the dry band's wall nodes of u that are not open
  * (their extrapolated velocity would carry water through the wall where
- * the surface meets it). */
+ * the surface meets it) or beside an inlet, and a discharge's velocity on
+ * its dry nodes. */
 void fluid_bc_apply_dry(const struct fluid *f, double *u);
 
 /* Read `materials` into the porosity and diameter fields. */
