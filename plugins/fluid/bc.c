@@ -226,6 +226,42 @@ static void close_walls(struct fluid *f)
   }
 }
 
+/* The open faces that touch a discharge's node and the discharges' nodes
+ * (fluid_bc_discharge's work each step), after close_walls. */
+static int inlet_lists(struct fluid *f)
+{
+  const struct breach_mesh *m = f->mesh;
+  const int d = f->dim;
+  free(f->inlet_faces);
+  free(f->inlet_nodes);
+  f->inlet_faces = f->inlet_nodes = NULL;
+  f->n_inlet_faces = f->n_inlet_nodes = 0;
+  if (f->n_inlets == 0) return BREACH_OK;
+  for (int pass = 0; pass < 2; pass++) {
+    breach_idx nf = 0, nn = 0;
+    for (breach_idx b = 0; b < m->n_bfaces; b++) {
+      if (f->bface_closed[b]) continue;
+      bool touches = false;
+      for (int c = 0; c < d; c++)
+        touches |= f->inlet_of[m->bface[(size_t)b * (size_t)d + (size_t)c]] >= 0;
+      if (touches && pass) f->inlet_faces[nf] = b;
+      nf += touches;
+    }
+    for (breach_idx i = 0; i < f->n; i++) {
+      if (f->inlet_of[i] >= 0 && pass) f->inlet_nodes[nn] = i;
+      nn += f->inlet_of[i] >= 0;
+    }
+    if (!pass) {
+      f->inlet_faces = breach_alloc(f->ctx, (size_t)nf + 1, sizeof *f->inlet_faces, f->name);
+      f->inlet_nodes = breach_alloc(f->ctx, (size_t)nn + 1, sizeof *f->inlet_nodes, f->name);
+      if (!f->inlet_faces || !f->inlet_nodes) return BREACH_ERR_NOMEM;
+    }
+    f->n_inlet_faces = nf;
+    f->n_inlet_nodes = nn;
+  }
+  return BREACH_OK;
+}
+
 int fluid_bc_read(struct fluid *f, const breach_snode *list)
 {
   const struct breach_mesh *m = f->mesh;
@@ -323,7 +359,7 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
     }
   }
   close_walls(f);
-  return BREACH_OK;
+  return inlet_lists(f);
 }
 
 /* The velocity conditions of node i on u: a given velocity (unless
@@ -524,8 +560,8 @@ void fluid_bc_discharge(struct fluid *f, const double *phi)
   const struct breach_mesh *m = f->mesh;
   const int d = f->dim;
   double measure[FLUID_MAX_INLETS] = {0};
-  for (breach_idx b = 0; b < m->n_bfaces; b++) {
-    if (f->bface_closed[b]) continue;
+  for (breach_idx q = 0; q < f->n_inlet_faces; q++) {
+    const breach_idx b = f->inlet_faces[q];
     const breach_idx *v = m->bface + (size_t)b * (size_t)d;
     int k = -1;
     for (int c = 0; c < d && k < 0; c++) k = f->inlet_of[v[c]];
@@ -541,9 +577,10 @@ void fluid_bc_discharge(struct fluid *f, const double *phi)
         if (f->inlet_of[v[e]] == k) measure[k] -= w[c * d + e] * nn * m->bface_area[b];
     }
   }
-  for (breach_idx i = 0; i < f->n; i++) {
+  for (breach_idx q = 0; q < f->n_inlet_nodes; q++) {
+    const breach_idx i = f->inlet_nodes[q];
     const int k = f->inlet_of[i];
-    if (k < 0 || !(measure[k] > 0)) continue;
+    if (!(measure[k] > 0)) continue;
     for (int a = 0; a < d; a++)
       f->ufix[(size_t)i * (size_t)d + (size_t)a] =
           -f->inlets[k].q / measure[k] * f->inlets[k].normal[a];

@@ -234,6 +234,8 @@ struct fluid {
   } inlets[FLUID_MAX_INLETS];
   int n_inlets;
   int *inlet_of;           /* n: the discharge group of a node, -1 none */
+  breach_idx *inlet_faces, n_inlet_faces; /* open faces with a discharge node */
+  breach_idx *inlet_nodes, n_inlet_nodes; /* the discharges' nodes */
   double flux_in, flux_out; /* [m^d/s] of the last step (consistent) */
   double rate_in, rate_out; /* [m^d/s] of the last accepted step */
 

@@ -529,6 +529,8 @@ static void fluid_destroy(void *state)
   free(f->bface_closed);
   free(f->node_open);
   free(f->inlet_of);
+  free(f->inlet_faces);
+  free(f->inlet_nodes);
   free(f->pfixed);
   free(f->dfix);
   free(f->dfix_window);

@@ -932,6 +932,9 @@ int fluid_step(struct fluid *f, double t, double dt)
   if (f->free_surface) {
     breach_timer_start(f->t_extra);
     fluid_layers(f, phi_old);
+    /* the inlets' velocities of phi^n, as the last step left them (and
+     * as a restart or a retry finds them) */
+    fluid_bc_discharge(f, phi_old);
     step_prepare(f, f->u0, f->p0, dt);
     fluid_extrapolate(f, phi_old, f->u0, f->p0, f->pip);
     fluid_bc_apply_dry(f, f->u0);
