@@ -12,8 +12,12 @@
 
 #define BENCH_LEVELS 3
 #define PHASE_LEVELS 4
-/* [1] the converged front Z(T = 3): breach at a/32 and interFoam at 64
- * cells per a agree on it (VALIDATION.md case 9, the peers' README) */
+/* [1] the reference front Z(T = 3) of these tables (the wall-law floor):
+ * interFoam's at 64 cells per a on its tutorial problem (no-slip walls,
+ * surface tension 0.07 N/m; VALIDATION.md case 9).  breach's wall-law
+ * front has not converged by a/128 (4.0144); on a slip floor without
+ * surface tension both codes converge to 4.112 (tests/bench/
+ * race-interfoam.sh, docs/theory-fluid.md "The race on one problem") */
 #define DB_Z_CONVERGED 3.925
 
 /* The module's phase timers, in the order of the phase table. */
@@ -93,7 +97,8 @@ static void bench_phases(void)
     T_CHECK(r[k].ok);
   }
   printf("(rest: mesh, output, probes and the scheduler; vs conv: Z(T=3) "
-         "against the converged %.3f)\n", DB_Z_CONVERGED);
+         "against %.3f, interFoam's front on its tutorial problem)\n",
+         DB_Z_CONVERGED);
 }
 
 /* The dam-break tables. */
