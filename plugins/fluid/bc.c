@@ -587,6 +587,16 @@ void fluid_bc_discharge(struct fluid *f, const double *phi)
   }
 }
 
+void fluid_bc_inlets(const struct fluid *f, double *u)
+{
+  const int d = f->dim;
+  for (breach_idx q = 0; q < f->n_inlet_nodes; q++) {
+    const breach_idx i = f->inlet_nodes[q];
+    for (int a = 0; a < d; a++)
+      u[(size_t)i * (size_t)d + (size_t)a] = f->ufix[(size_t)i * (size_t)d + (size_t)a];
+  }
+}
+
 void fluid_boundary_flux(struct fluid *f, const double *ustar)
 {
   const struct breach_mesh *m = f->mesh;

@@ -355,6 +355,8 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list);
  * under phi (after fluid_layers on it), so that the counted inflow is the
  * discharge; a group with no wet face keeps its last velocity. */
 void fluid_bc_discharge(struct fluid *f, const double *phi);
+/* The discharges' velocities on their nodes of u, wet or dry. */
+void fluid_bc_inlets(const struct fluid *f, double *u);
 /* Impose the velocity conditions on u (n * dim) at the nodes of `list`. */
 void fluid_bc_apply(const struct fluid *f, double *u);
 /* The slip conditions on the dry band's wall nodes of u that are not open

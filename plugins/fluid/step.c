@@ -961,7 +961,11 @@ int fluid_step(struct fluid *f, double t, double dt)
       breach_timer_stop(f->t_vol);
     }
     fluid_layers(f, phi);
+    /* the inlets' velocities of phi^{n+1}, on their dry nodes too (the
+     * momentum sets the wet ones), so that the step's flux through them
+     * is the discharge */
     fluid_bc_discharge(f, phi);
+    fluid_bc_inlets(f, f->u0);
   }
 
   /* 4. momentum on the new wet set, dry band nodes keep the extrapolation */

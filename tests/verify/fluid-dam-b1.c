@@ -36,7 +36,7 @@
 #define B1_END 110.0      /* [s] end time: steady after 40-80 s */
 #define B1_WINDOW 30.0    /* [s] final window */
 #define B1_STEADY 0.01    /* [1] out = in, and the drift, within 1 % of Q */
-#define B1_INFLOW 0.02    /* [1] ledger inflow vs Q (measured +0.01 %: the
+#define B1_INFLOW 0.02    /* [1] ledger inflow vs Q (measured +0.02 %: the
                              inlet's velocity follows its wet faces each
                              step); the defects this guards, a dry inlet
                              node and water entering through the wall

@@ -15,6 +15,7 @@ verify_tests += {
   'fluid-wetbed' : files('fluid-wetbed.c'),
   'fluid-pressure-solvers' : files('fluid-pressure-solvers.c'),
   'fluid-sheet' : files('fluid-sheet.c'),
+  'fluid-inlet' : files('fluid-inlet.c'),
 }
 
 # water: fluid-levelset, porous dam
