@@ -198,7 +198,7 @@ static void close_walls(struct fluid *f)
   unsigned char *open = f->node_open;
   for (breach_idx b = 0; b < m->n_bfaces; b++)
     if (!f->bface_closed[b])
-      for (int c = 0; c < d; c++) open[m->bface[(size_t)b * (size_t)d + (size_t)c]] = 1;
+      for (int c = 0; c < d; c++) open[m->bface[(size_t)b * (size_t)d + (size_t)c]] = FLUID_OPEN;
   for (breach_idx b = 0; b < m->n_bfaces; b++)
     for (int c = 0; c < d && f->bface_closed[b]; c++)
       if (open[m->bface[(size_t)b * (size_t)d + (size_t)c]]) f->bface_closed[b] = 2;
@@ -206,7 +206,7 @@ static void close_walls(struct fluid *f)
   for (breach_idx b = 0; b < m->n_bfaces; b++) {
     if (f->bface_closed[b] != 2) continue;
     f->bface_closed[b] = 0;
-    for (int c = 0; c < d; c++) open[m->bface[(size_t)b * (size_t)d + (size_t)c]] = 1;
+    for (int c = 0; c < d; c++) open[m->bface[(size_t)b * (size_t)d + (size_t)c]] = FLUID_OPEN;
   }
   /* a wall face with an inlet node (a given nonzero velocity): its wall
    * nodes are open but beside an inlet (FLUID_OPEN_BESIDE_INLET) */
@@ -215,9 +215,9 @@ static void close_walls(struct fluid *f)
     bool inlet = false, wall = false;
     for (int c = 0; c < d; c++) {
       const double *uf = f->ufix + (size_t)v[c] * (size_t)d;
-      double un = 0;
-      for (int a = 0; a < d; a++) un += uf[a] * uf[a];
-      inlet |= f->node_bc[v[c]] == FLUID_NODE_FIXED && un > 0;
+      double speed2 = 0;
+      for (int a = 0; a < d; a++) speed2 += uf[a] * uf[a];
+      inlet |= f->node_bc[v[c]] == FLUID_NODE_FIXED && speed2 > 0;
       wall |= f->node_bc[v[c]] == FLUID_NODE_SLIP;
     }
     if (inlet && wall)
@@ -312,7 +312,8 @@ int fluid_bc_read(struct fluid *f, const breach_snode *list)
         BREACH_CALL(entry_velocity(f, entry, type, tag, u, &inlet));
         if (type == FLUID_BC_DISCHARGE) {
           BREACH_CHECK(f->n_inlets < FLUID_MAX_INLETS, f->ctx, BREACH_ERR_INPUT,
-                       "%s: %s: more than %d discharge boundaries",
+                       "%s: %s: more than %d discharge boundaries (give adjoining "
+                       "inlets one boundary group)",
                        breach_snode_where(entry), f->name, FLUID_MAX_INLETS);
           f->inlets[f->n_inlets++] = inlet;
         }

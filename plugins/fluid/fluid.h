@@ -78,6 +78,13 @@ enum fluid_node_bc {
   FLUID_NODE_SLIP = 2,    /* normal components along slip_basis removed */
 };
 
+/* Values of node_open (bc.c: close_walls). */
+enum fluid_node_open {
+  FLUID_CLOSED = 0,            /* on closed walls only, or not on the boundary */
+  FLUID_OPEN = 1,              /* on an open face: keeps its extrapolated velocity when dry */
+  FLUID_OPEN_BESIDE_INLET = 2, /* a wall node of a wall face with an inlet node: slip when dry */
+};
+
 /* Pre-computed edge operators (CSR over mesh->n2n, nnz entries). */
 struct fluid_edges {
   breach_idx nnz;
@@ -222,9 +229,6 @@ struct fluid {
   double *bface_flux;      /* n [m^d/s] */
   unsigned char *bface_closed; /* n_bfaces: a wall face with no open node */
   unsigned char *node_open;    /* n: on an open face (bc.c: close_walls) */
-/* node_open values */
-#define FLUID_OPEN 1              /* on an open face: keeps its extrapolated velocity when dry */
-#define FLUID_OPEN_BESIDE_INLET 2 /* a wall node of a wall face with an inlet node: slip when dry */
   /* discharge inlets (bc.c: fluid_bc_discharge): the normal velocity at
    * a group's nodes is set each step so that the flux counted through the
    * wet part of its faces and of the wall faces beside it is the discharge */

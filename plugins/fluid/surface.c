@@ -9,7 +9,6 @@
 #include "fluid.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -695,6 +694,12 @@ static double split_water(struct fluid *f, const double *por,
   return vol;
 }
 
+/* [1] the volume correction moves phi by at most this fraction of the
+ * smallest element height per step, in its local step and in its closing
+ * shift alike: it only undoes one step's transport error, a small
+ * fraction of the element the surface crosses */
+#define VC_MAX_SHIFT 0.1
+
 /* [m^d] water element el would hold with its phi values val shifted by
  * c (element_water on given values). */
 static double shifted_water(const struct fluid *f, const double *por,
@@ -757,10 +762,6 @@ void fluid_volume_local(struct fluid *f, const double *u,
   const struct breach_mesh *m = f->mesh;
   const int nv = f->dim + 1;
   const double *por = breach_field_data(f->f_n, 0);
-  /* [1] at most a tenth of an element per step, as the global correction:
-   * the correction undoes one step's transport error, a small fraction of
-   * the element the surface crosses */
-  const double max_shift = 0.1;
   /* [1] the shift of one node's phi that measures the rate of the
    * element's volume with it, as a fraction of the element's height: a
    * secant over a thousandth of the element, so that a surface through a
@@ -820,7 +821,7 @@ void fluid_volume_local(struct fluid *f, const double *u,
      * level) keeps it */
     if (!(den[i] > 0) || !isnan(f->res_level[i])) continue;
     const double h = f->e.hmin[i];
-    phi[i] += fmax(-max_shift * h, fmin(max_shift * h, num[i] / den[i]));
+    phi[i] += fmax(-VC_MAX_SHIFT * h, fmin(VC_MAX_SHIFT * h, num[i] / den[i]));
   }
 }
 
@@ -833,14 +834,11 @@ void fluid_volume_correct(struct fluid *f, const double *u, double *phi,
   /* [1] first secant step, as a fraction of the smallest element height:
    * small next to the drift it corrects, large next to round-off */
   const double first_step = 1e-3;
-  /* [1] at most a tenth of an element per step: the correction only
-   * undoes the small drift of one step */
-  const double max_shift = 0.1;
   /* [1] margin on the largest shift when sorting elements out: the
    * classification must hold for every trial shift */
   const double margin = 2.0;
   const double h = f->e.hmin[f->active[0]];
-  const double reach = margin * fmax(first_step, max_shift) * h;
+  const double reach = margin * fmax(first_step, VC_MAX_SHIFT) * h;
   const struct breach_mesh *m = f->mesh;
   const int nv = f->dim + 1;
   const double *por = breach_field_data(f->f_n, 0);
@@ -895,7 +893,7 @@ void fluid_volume_correct(struct fluid *f, const double *u, double *phi,
   v1 = split_water(f, por, phi, nc);
   for (int it = 0; it < ITERATIONS && v1 != v0; it++) {
     double d2 = d1 + (target - v1) * (d1 - d0) / (v1 - v0);
-    d2 = fmax(-max_shift * h, fmin(max_shift * h, d2));
+    d2 = fmax(-VC_MAX_SHIFT * h, fmin(VC_MAX_SHIFT * h, d2));
     for (breach_idx q = 0; q < nn; q++)
       phi[nodes[q]] += (d2 - d1) * w[nodes[q]];
     d0 = d1;

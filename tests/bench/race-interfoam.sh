@@ -8,9 +8,10 @@
 #
 # Both codes solve the same problem by default: a slip floor and walls and
 # no surface tension (breach has none; interFoam's tutorial case has
-# sigma = 0.07 N/m, which PEER_SIGMA sets).  Both then converge to Z(T = 3)
-# = 4.112 (breach a/64 and a/128: 4.1098, 4.1121; interFoam at 32 and 64
-# cells per a: 4.1096 and the value in docs/theory-fluid.md).  FLOOR sets
+# sigma = 0.07 N/m, which PEER_SIGMA sets).  breach then converges to
+# Z(T = 3) = 4.112 (a/64 and a/128: 4.1098, 4.1121); interFoam gives
+# 4.1096 and 4.0884 at 32 and 64 cells per a, still moving, 0.6 % below
+# it at its finest (docs/theory-fluid.md, "The race on one problem").  FLOOR sets
 # breach's floor (slip|wall_law|noslip), PEER_WALLS interFoam's walls
 # (slip|noSlip, the tutorial's); with FLOOR=wall_law PEER_WALLS=noSlip
 # PEER_SIGMA=0.07 Z_CONV=3.925 this is the earlier race, whose two

@@ -126,6 +126,7 @@ bad "gauge on a missing field" "gauge-no-field.yaml:16:14: output.probes.field: 
 bad "gauge without its default field" "gauge-default-field.yaml:16:14: probe 'gauges': no field 'water_level_set' in this run for the gauge" check "$data/gauge-default-field.yaml"
 bad "gauge with a point's coordinates" "gauge-malformed.yaml:15:19: probe 'gauges': gauge 0 has 2 coordinates; a gauge in a 2D mesh is at \\[x\\]" check "$data/gauge-malformed.yaml"
 bad "local volume step without the correction" "fluid-local-volume.yaml:[0-9]+:[0-9]+: fluid-levelset: local_volume needs conserve_volume: true" check "$data/fluid-local-volume.yaml"
+bad "too many discharge boundaries" "fluid-too-many-inlets.yaml:[0-9]+:[0-9]+: fluid-levelset: more than 16 discharge boundaries" check "$data/fluid-too-many-inlets.yaml"
 bad "unknown pressure solver" "fluid-pressure-solver.yaml:[0-9]+:[0-9]+: fluid-levelset: pressure_solver must be one of auto\|cholesky\|jacobi\|amg" check "$data/fluid-pressure-solver.yaml"
 # Gmsh is opened when a geometry is first meshed: a library that cannot be
 # opened, or one without Gmsh's functions, is one line at the geometry

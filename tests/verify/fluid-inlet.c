@@ -55,8 +55,24 @@ static int inflow_per_step(const char *dir, double q, double *dev,
   return *steps > 0;
 }
 
-static void check(breach_ctx *ctx, const char *name, const char *text, double q)
+/* Run the tank whose mesh `text` (size bytes) holds, with the water and
+ * its inlet of discharge q appended, and check its ledger. */
+static void check(breach_ctx *ctx, const char *name, char *text, size_t size,
+                  double q)
 {
+  const size_t len = strlen(text);
+  snprintf(text + len, size - len,
+    "time: {end: %g, dt_max: 0.01}\n"
+    "modules:\n"
+    "  - name: water\n"
+    "    plugin: fluid-levelset\n"
+    "    params:\n"
+    "      initial: {level: %g}\n"
+    "      boundaries:\n"
+    "        - {name: walls, type: slip}\n"
+    "        - {name: inlet, type: discharge, value: %g, level: %g}\n"
+    "        - {name: top, type: pressure, value: 0}\n",
+    INL_END, INL_LEVEL, q, INL_LEVEL);
   breach_run *run = fluid_run(ctx, name, text);
   if (!run) return;
   double dev, outmax;
@@ -86,21 +102,10 @@ int main(void)
     "      - {name: inlet, from: [0, 0], to: [0, %g]}\n"
     "      - {name: walls, from: [0, 0], to: [%g, 0]}\n"
     "      - {name: walls, from: [%g, 0], to: [%g, %g]}\n"
-    "      - {name: top, from: [%g, %g], to: [0, %g]}\n"
-    "time: {end: %g, dt_max: 0.01}\n"
-    "modules:\n"
-    "  - name: water\n"
-    "    plugin: fluid-levelset\n"
-    "    params:\n"
-    "      initial: {level: %g}\n"
-    "      boundaries:\n"
-    "        - {name: walls, type: slip}\n"
-    "        - {name: inlet, type: discharge, value: %g, level: %g}\n"
-    "        - {name: top, type: pressure, value: 0}\n",
+    "      - {name: top, from: [%g, %g], to: [0, %g]}\n",
     INL_H, INL_LENGTH, INL_LENGTH, INL_TOP, INL_TOP, INL_TOP, INL_LENGTH,
-    INL_LENGTH, INL_LENGTH, INL_TOP, INL_LENGTH, INL_TOP, INL_TOP, INL_END,
-    INL_LEVEL, INL_Q2, INL_LEVEL);
-  check(ctx, "inlet-2d", text, INL_Q2);
+    INL_LENGTH, INL_LENGTH, INL_TOP, INL_LENGTH, INL_TOP, INL_TOP);
+  check(ctx, "inlet-2d", text, sizeof text, INL_Q2);
   snprintf(text, sizeof text,
     "breach: 1\n"
     "mesh:\n"
@@ -115,20 +120,10 @@ int main(void)
     "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 1, 0]}}\n"
     "      - {name: walls, plane: {point: [0, %g, 0], normal: [0, 1, 0]}}\n"
     "      - {name: walls, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}\n"
-    "      - {name: top, plane: {point: [0, 0, %g], normal: [0, 0, 1]}}\n"
-    "time: {end: %g, dt_max: 0.01}\n"
-    "modules:\n"
-    "  - name: water\n"
-    "    plugin: fluid-levelset\n"
-    "    params:\n"
-    "      initial: {level: %g}\n"
-    "      boundaries:\n"
-    "        - {name: walls, type: slip}\n"
-    "        - {name: inlet, type: discharge, value: %g, level: %g}\n"
-    "        - {name: top, type: pressure, value: 0}\n",
+    "      - {name: top, plane: {point: [0, 0, %g], normal: [0, 0, 1]}}\n",
     INL_H, INL_LENGTH / 2, INL_WIDTH, INL_TOP, INL_LENGTH / 2, INL_WIDTH,
-    INL_TOP, INL_END, INL_LEVEL, INL_Q3, INL_LEVEL);
-  check(ctx, "inlet-3d", text, INL_Q3);
+    INL_TOP);
+  check(ctx, "inlet-3d", text, sizeof text, INL_Q3);
   breach_ctx_destroy(&ctx);
   return t_done("verify/fluid-inlet");
 }

@@ -26,11 +26,13 @@ static inline const double *pfem2_field(breach_run *run, const char *name)
   return f ? breach_field_data(f, 0) : NULL;
 }
 
-/* The end state of a short collapse (pfem2_collapse_scene) run with one
- * module parameter `key: value` added. */
+/* The end state of a 2D run (pfem2_snapshot_read), such as a short
+ * collapse (pfem2_collapse_scene) run with one module parameter added
+ * (pfem2_snapshot_take). */
 struct pfem2_snapshot {
   size_t n_nodes, n_particles;
   double *u, *p, *phase; /* rock_velocity, rock_pressure, rock_phase */
+  double *x;             /* particle_position */
   long steps;
   double wall; /* [s] */
 };
@@ -98,6 +100,18 @@ static inline void pfem2_collapse_scene(char *text, size_t len, double end,
     "%s", end, extra);
 }
 
+/* Copy the end state of the 2D run into *s (pfem2_snapshot_free). */
+static inline void pfem2_snapshot_read(breach_run *run, struct pfem2_snapshot *s)
+{
+  s->n_nodes = (size_t)run->mesh->n_nodes;
+  s->n_particles = (size_t)breach_fields_particle_count(run->fields);
+  s->u = pfem2_copy(pfem2_field(run, "rock_velocity"), 2 * s->n_nodes);
+  s->p = pfem2_copy(pfem2_field(run, "rock_pressure"), s->n_nodes);
+  s->phase = pfem2_copy(pfem2_field(run, "rock_phase"), s->n_nodes);
+  s->x = pfem2_copy(pfem2_field(run, "particle_position"), 2 * s->n_particles);
+  s->steps = run->clock.steps;
+}
+
 /* Run the collapse to `end` [s] with `key: value` as the run
  * "<prefix>-<value>" and keep its end state in *s (pfem2_snapshot_free);
  * nonzero when the run failed. */
@@ -111,12 +125,7 @@ static inline int pfem2_snapshot_take(breach_ctx *ctx, const char *prefix,
   pfem2_collapse_scene(scene, sizeof scene, end, extra);
   breach_run *run = pfem2_run(ctx, name, scene, &s->wall);
   if (!run) return 1;
-  s->n_nodes = (size_t)run->mesh->n_nodes;
-  s->n_particles = (size_t)breach_fields_particle_count(run->fields);
-  s->u = pfem2_copy(pfem2_field(run, "rock_velocity"), 2 * s->n_nodes);
-  s->p = pfem2_copy(pfem2_field(run, "rock_pressure"), s->n_nodes);
-  s->phase = pfem2_copy(pfem2_field(run, "rock_phase"), s->n_nodes);
-  s->steps = run->clock.steps;
+  pfem2_snapshot_read(run, s);
   breach_run_destroy(&run);
   return 0;
 }
@@ -126,7 +135,8 @@ static inline void pfem2_snapshot_free(struct pfem2_snapshot *s)
   free(s->u);
   free(s->p);
   free(s->phase);
-  s->u = s->p = s->phase = NULL;
+  free(s->x);
+  s->u = s->p = s->phase = s->x = NULL;
 }
 
 #endif

@@ -13,14 +13,8 @@
 #define THREADS_END 0.3     /* [s] the face is collapsing: the rockfill moves,
                                the viscosity iterates and particles reseed */
 
-struct snapshot {
-  size_t n_nodes, n_particles;
-  double *u, *p, *phase, *x;
-  long steps;
-  double wall;
-};
-
-static int run_with(breach_ctx *ctx, int threads, struct snapshot *s)
+/* The collapse to THREADS_END on `threads` threads, its end state in *s. */
+static int run_with(breach_ctx *ctx, int threads, struct pfem2_snapshot *s)
 {
   char name[32], scene[2048];
   snprintf(name, sizeof name, "threads-%d", threads);
@@ -28,13 +22,7 @@ static int run_with(breach_ctx *ctx, int threads, struct snapshot *s)
   omp_set_num_threads(threads);
   breach_run *run = pfem2_run(ctx, name, scene, &s->wall);
   if (!run) return 1;
-  s->n_nodes = (size_t)run->mesh->n_nodes;
-  s->n_particles = (size_t)breach_fields_particle_count(run->fields);
-  s->u = pfem2_copy(pfem2_field(run, "rock_velocity"), 2 * s->n_nodes);
-  s->p = pfem2_copy(pfem2_field(run, "rock_pressure"), s->n_nodes);
-  s->phase = pfem2_copy(pfem2_field(run, "rock_phase"), s->n_nodes);
-  s->x = pfem2_copy(pfem2_field(run, "particle_position"), 2 * s->n_particles);
-  s->steps = run->clock.steps;
+  pfem2_snapshot_read(run, s);
   breach_run_destroy(&run);
   return 0;
 }
@@ -53,7 +41,7 @@ static bool same(const char *what, const double *a, const double *b, size_t n)
 int main(void)
 {
   breach_ctx *ctx = t_ctx();
-  struct snapshot one = {0}, two = {0};
+  struct pfem2_snapshot one = {0}, two = {0};
   if (!run_with(ctx, 1, &one) && !run_with(ctx, 2, &two)) {
     printf("  settlement to t = %g s: %ld steps; wall %.2f s (1 thread), "
            "%.2f s (2 threads)\n", THREADS_END, one.steps, one.wall, two.wall);
@@ -66,13 +54,8 @@ int main(void)
       T_CHECK(same("particle_position", one.x, two.x, 2 * one.n_particles));
     }
   }
-  struct snapshot *all[2] = {&one, &two};
-  for (int k = 0; k < 2; k++) {
-    free(all[k]->u);
-    free(all[k]->p);
-    free(all[k]->phase);
-    free(all[k]->x);
-  }
+  pfem2_snapshot_free(&one);
+  pfem2_snapshot_free(&two);
   breach_ctx_destroy(&ctx);
   return t_done("pfem2-threads");
 }
